@@ -84,6 +84,9 @@ PYBIND11_MODULE(_core, m) {
         .def_readwrite("damping_box_length", &Params::damping_box_length)
         .def_readwrite("sym_x_on", &Params::sym_x_on).def_readwrite("sym_y_on", &Params::sym_y_on)
         .def_readwrite("sym_x", &Params::sym_x).def_readwrite("sym_y", &Params::sym_y)
+        .def_readwrite("axisymmetric", &Params::axisymmetric)
+
+        .def_readwrite("relax_until", &Params::relax_until).def_readwrite("relax_rate", &Params::relax_rate)
         .def("set_domain", [](Params& p, std::array<double, 3> lo, std::array<double, 3> hi, std::array<bool, 3> per) {
             for (int d = 0; d < 3; ++d) { p.lo[d] = lo[d]; p.hi[d] = hi[d]; p.periodic[d] = per[d]; }
         });
@@ -148,6 +151,8 @@ PYBIND11_MODULE(_core, m) {
         .def("probe_pressure", [](Simulation& s, Arr px, Arr py_, Arr pz) { return arr(s.probe_pressure(vec(px), vec(py_), vec(pz))); })
         .def("neighbour_counts", [](Simulation& s, bool brute) { return arr(s.neighbour_counts(brute)); })
         .def("fluid_momentum", &Simulation::fluid_momentum)
+        .def("area_monitor", &Simulation::area_monitor,
+             "axisymmetric: fluid particle area V/dp^2 as (min, max, count outside [0.5, 2])")
         .def("last_acceleration", [](const Simulation& s) { auto v = s.last_acceleration(); return arr(v); })
         .def("last_density_rate", [](const Simulation& s) { return arr(s.last_density_rate()); })
         .def("body_forces", [](const Simulation& s, int k) {

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import click
 
-from .errors import ConvergenceError, InputError
+from .errors import ConvergenceError, InputError, SimulationError
 
 
 class _Group(click.Group):
@@ -21,7 +21,7 @@ class _Group(click.Group):
         except InputError as exc:
             click.echo(f"Error: {exc}", err=True)
             ctx.exit(2)
-        except ConvergenceError as exc:
+        except (ConvergenceError, SimulationError) as exc:
             click.echo(f"Error: {exc}", err=True)
             ctx.exit(1)
         except KeyboardInterrupt:
@@ -419,23 +419,31 @@ def simulate(case, out, no_vtk, as_json, quiet, resume):
 @click.option("--boundary", type=click.Choice(["mdbc", "dbc"]), default=None, help="Wall treatment (default: case).")
 @click.option("--quarter/--full", default=True, show_default=True,
               help="3D: a quarter tank with two symmetry planes (2D: a half); --full: the whole tank.")
-@click.option("--dim", type=click.Choice(["2", "3"]), default="3", show_default=True,
-              help="3: the body itself; 2: a rectangular (or circular) section of width D per unit length.")
+@click.option("--dim", type=click.Choice(["2", "3", "axi"]), default="3", show_default=True,
+              help="3: the body itself; 2: a rectangular (or circular) section of width D per unit length; "
+                   "axi: the body of revolution in the meridian plane (same as --axisymmetric).")
+@click.option("--axisymmetric", is_flag=True,
+              help="Axisymmetric (r, z) SPH (SPEC section 5b): a body of revolution at about 2D cost.")
 @click.option("--dp-sweep", default=None, help="D1,D2,...: convergence study over these dp [m].")
 @click.option("--d-over-dp-sweep", default=None, help="N1,N2,...: convergence study over these D/dp.")
 @bem_option
 @output_options
 def forced_heave(case, amplitude, period, dp, d_over_dp, alpha, inviscid, b33_source, n_periods, boundary, quarter,
-                 dim, dp_sweep, d_over_dp_sweep, bem_file, out, as_json, verbose):
+                 dim, axisymmetric, dp_sweep, d_over_dp_sweep, bem_file, out, as_json, verbose):
     """SPH forced-heave test: added mass A33, radiation damping B33 and drag coefficient Cd
     from the Fourier analysis of the fluid force (SPEC section 6), with per-period spread.
 
-    Example: wecpipe forced-heave cases/cylinder2.toml --d-over-dp 10 --dim 2 --out results/fh
+    Example: wecpipe forced-heave cases/cylinder2.toml --d-over-dp 50 --axisymmetric --out results/fh
     """
     from . import forced_cli
+    if axisymmetric:
+        if dim not in ("3", "axi"):
+            raise InputError(f"--dim = {dim} with --axisymmetric: the axisymmetric model is its own geometry; "
+                             "give one of --dim 2 and --axisymmetric")
+        dim = "axi"
     forced_cli.command(case, amplitude=amplitude, period=period, dp=dp, d_over_dp=d_over_dp, alpha=alpha,
                        inviscid=inviscid, b33_source=b33_source, n_periods=n_periods, boundary=boundary,
-                       quarter=quarter, dim=int(dim), dp_sweep=dp_sweep, d_over_dp_sweep=d_over_dp_sweep,
+                       quarter=quarter, dim=dim if dim == "axi" else int(dim), dp_sweep=dp_sweep, d_over_dp_sweep=d_over_dp_sweep,
                        bem_file=bem_file, out=out, as_json=as_json, verbose=verbose)
 
 

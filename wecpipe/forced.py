@@ -9,7 +9,9 @@ over its outer damping_wavelengths x lambda; the depth is the case's water
 depth, or max(draft + D, lambda/2) in deep water (the radiated wave has decayed
 to exp(-pi) = 4 % there), unless forced_heave.tank_depth says otherwise.
 In 3D an axisymmetric body can run on a quarter of the tank (symmetry planes
-through its axis, mirror particles); in 2D on a half.
+through its axis, mirror particles); in 2D on a half. Axisymmetric (dim = "axi",
+SPEC section 5b): the meridian half-plane r >= 0 of the same tank, each particle a
+ring; the tank half-width is then its radius and the damping zone a ring.
 
 Geometry: the still water level is z = 0; the tank floor is z = -depth; the body
 axis is x = y = 0 (2D: the vertical x-z plane, the body a rectangular section of
@@ -32,7 +34,11 @@ MAX_PARTICLES = 3e7   # about 3 GB of particle arrays and neighbour grid: beyond
 
 @dataclass(frozen=True)
 class ForcedHeaveSetup:
-    """Everything a run needs, and what a user should see about it (SI units)."""
+    """Everything a run needs, and what a user should see about it (SI units).
+
+    dim is the lattice dimension (2 for the axisymmetric meridian plane); geometry is
+    "3d", "2d" or "axi".
+    """
     dim: int
     dp: float
     quarter: bool
@@ -50,6 +56,16 @@ class ForcedHeaveSetup:
     waterplane: float             # A_d [m^2] (3D) or width [m] (2D)
     waterplane_lattice: float
     counts: dict = field(default_factory=dict)
+    geometry: str = "3d"
+
+    @property
+    def axisymmetric(self) -> bool:
+        return self.geometry == "axi"
+
+    @property
+    def three_dimensional_force(self) -> bool:
+        """True when the force is that on the whole 3D body (3D and axisymmetric runs)."""
+        return self.geometry != "2d"
 
 
 def _inside_body(pts, shape, dim, r, draft, top):
@@ -91,10 +107,32 @@ def _surface_distance_and_ghost(pts, shape, dim, r, draft, top, shell):
     return d, ghost
 
 
+AXI_COEFH = 1.2   # h = 1.2 sqrt(2) dp in the meridian plane (see wecpipe.axiverify)
+
+
 def setup(case: Case, *, dp=None, d_over_dp=None, dim=3, quarter=True, amplitude=None, period=None,
-          alpha=None, boundary=None) -> ForcedHeaveSetup:
-    """Particles and solver settings of the forced-heave test of `case`."""
+          alpha=None, boundary=None, coefh=None) -> ForcedHeaveSetup:
+    """Particles and solver settings of the forced-heave test of `case`.
+
+    dim: 3, 2 (a section per unit length) or "axi" (the body of revolution in the meridian
+    plane, SPEC section 5b; quarter must then be True: the half-plane r >= 0 is the whole model).
+    """
     b, fh = case.body, case.forced_heave
+    geometry = {3: "3d", 2: "2d", "3": "3d", "2": "2d", "axi": "axi"}.get(dim)
+    if geometry is None:
+        raise CaseError(f"dim = {dim!r}: must be 2, 3 or 'axi'")
+    axi = geometry == "axi"
+    if axi:
+        if not b.axisymmetric:
+            raise CaseError(f"body.shape = {b.shape!r}: the axisymmetric test needs a body of revolution "
+                            "(cylinder or sphere) heaving along its axis; run it in 3D")
+        if not quarter:
+            raise CaseError("--full with --axisymmetric: the axisymmetric model is the half-plane r >= 0 "
+                            "of the whole tank; there is no full tank to run")
+        dim = 2
+    dim = int(dim)
+    if coefh is None:
+        coefh = AXI_COEFH if axi else 1.0
     D, r, draft = b.diameter, b.radius, b.draft
     a = fh.amplitude if amplitude is None else amplitude
     T = fh.period if period is None else period
@@ -114,8 +152,6 @@ def setup(case: Case, *, dp=None, d_over_dp=None, dim=3, quarter=True, amplitude
     if n_draft < 6:
         raise CaseError(f"dp = {dp:g} m gives {n_draft:.1f} particles across the draft {draft:g} m: "
                         f"at least 6 are needed (dp <= {draft / 6:.4g} m, D/dp >= {6 * D / draft:.3g})")
-    if dim not in (2, 3):
-        raise CaseError(f"dim = {dim!r}: must be 2 or 3")
     omega = 2 * math.pi / T
     g, rho0 = case.water.gravity, case.water.density
     depth = fh.tank_depth or case.water.depth
@@ -133,7 +169,7 @@ def setup(case: Case, *, dp=None, d_over_dp=None, dim=3, quarter=True, amplitude
                         "forced_heave.tank_wavelengths or tank_depth, or coarsen dp")
     top_body = a + max(3 * dp, 0.5 * draft) if b.shape == "cylinder" else r
     wall_top = a + max(4 * dp, 0.2 * depth)
-    layers = sph.wall_layers(dp, dim)
+    layers = sph.wall_layers(dp, dim, coefh)
     shell = layers * dp
 
     # one lattice over the tank; the body occupies its solid region
@@ -167,25 +203,32 @@ def setup(case: Case, *, dp=None, d_over_dp=None, dim=3, quarter=True, amplitude
     wall_ghost = sph.box_wall_ghosts(walls, lo, hi, dim)
     if quarter:
         # no walls on the symmetry planes: their images continue the far walls and the floor
-        sel = walls[:, 0] > 0.0
+        sel = walls[:, 0] > lo[0]
         if dim == 3:
             sel &= walls[:, 1] > 0.0
         walls, wall_ghost = walls[sel], wall_ghost[sel]
     c0 = fh.coefsound * math.sqrt(g * depth)
-    st = sph.SolverSettings(dim=dim, dp=dp, c0=c0, rho0=rho0, gravity=g,
+    st = sph.SolverSettings(dim=dim, dp=dp, c0=c0, coefh=coefh, rho0=rho0, gravity=g, axisymmetric=axi,
                             alpha=fh.alpha if alpha is None else alpha,
                             boundary=fh.boundary if boundary is None else boundary,
                             lo=tuple(lo), hi=tuple(hi),
-                            symmetry=((0.0 if quarter else None), (0.0 if quarter and dim == 3 else None)))
+                            symmetry=((0.0 if quarter and not axi else None), (0.0 if quarter and dim == 3 else None)))
     # hydrostatic initial densities measured from the still level z = 0
     ps = sph.assemble([(water, sph.FLUID, -1), (walls, sph.WALL, -1, wall_ghost),
-                       (body_pts, sph.MOVING, 0, body_ghost)], dp, dim, rho0, g, st.eos_b, 0.0)
+                       (body_pts, sph.MOVING, 0, body_ghost)], dp, dim, rho0, g, st.eos_b, 0.0,
+                      axisymmetric=axi)
     # lattice measures of the body (full body), checked against the exact ones
     sub = solid[solid[:, 2] < 0]
     cell = dp ** dim
     factor = (4.0 if dim == 3 else 2.0) if quarter else 1.0
     vol = len(sub) * cell * factor
-    if dim == 3:
+    top_layer = solid[np.abs(solid[:, 2] + 0.5 * dp) < 0.25 * dp]
+    if axi:
+        factor = 1.0   # ring masses: the force is already that on the whole body
+        vol = float(np.sum(2 * math.pi * sub[:, 0])) * dp ** 2
+        vol_exact, area_exact = b.volume, b.waterplane_area
+        area_lat = float(np.sum(2 * math.pi * top_layer[:, 0])) * dp
+    elif dim == 3:
         vol_exact = b.volume
         area_exact = b.waterplane_area
         top_layer = solid[np.abs(solid[:, 2] + 0.5 * dp) < 0.25 * dp]
@@ -198,7 +241,7 @@ def setup(case: Case, *, dp=None, d_over_dp=None, dim=3, quarter=True, amplitude
     return ForcedHeaveSetup(dim, dp, quarter, omega, a, lam, half, depth, ldamp, st, ps, factor, vol, vol_exact,
                             area_exact, area_lat,
                             {"fluid": ps.count(sph.FLUID), "wall": ps.count(sph.WALL), "body": ps.count(sph.MOVING),
-                             "total": ps.n})
+                             "total": ps.n}, geometry)
 
 
 def motion_table(omega, amplitude, t_end, samples_per_period=2000):
@@ -223,6 +266,7 @@ class ForcedHeaveRun:
     steps: int
     snapshot: dict | None
     interrupted: bool = False
+    area_range: tuple = (1.0, 1.0)   # axisymmetric: extreme fluid particle areas V/dp^2 seen during the run
 
 
 def run(fs: ForcedHeaveSetup, periods: int, *, progress=None, snapshot=True) -> ForcedHeaveRun:
@@ -237,9 +281,19 @@ def run(fs: ForcedHeaveSetup, periods: int, *, progress=None, snapshot=True) -> 
     t, z, v = motion_table(fs.omega, fs.amplitude, t_end + 1.0)
     zeros = np.zeros_like(t)
     sim.set_motion(0, t, zeros, zeros, z, zeros, zeros, v, [0.0, 0.0, 0.0])
+    area = [math.inf, -math.inf]
+
+    def monitor(s, rate, eta):
+        # SPEC section 5b: the particle area drifts as 1/r; tracked about once a second
+        lo_, hi_, _n = s.area_monitor()
+        area[0], area[1] = min(area[0], lo_), max(area[1], hi_)
+        if progress:
+            progress(s, rate, eta)
     t0 = _time.perf_counter()
-    stats = sph.run(sim, t_end, progress=progress)
+    stats = sph.run(sim, t_end, progress=monitor)
     wall = _time.perf_counter() - t0
+    lo_, hi_, _n = sim.area_monitor()
+    area = (min(area[0], lo_), max(area[1], hi_))
     bf = sim.body_forces(0)
     tt = np.asarray(bf["time"])
     fz = np.asarray(bf["fz"]) * fs.symmetry_factor
@@ -249,7 +303,7 @@ def run(fs: ForcedHeaveSetup, periods: int, *, progress=None, snapshot=True) -> 
         arr["vorticity"] = sim.vorticity()
         snap = arr
     return ForcedHeaveRun(fs, tt, fz, np.interp(tt, t, z), np.interp(tt, t, v), wall, stats.steps, snap,
-                          stats.interrupted)
+                          stats.interrupted, area)
 
 
 def analyse(run_: ForcedHeaveRun, case: Case, n_periods, radiation_damping=None):

@@ -16,7 +16,7 @@ import numpy as np
 
 from . import forced, fourier, io
 from .cases import load_case
-from .errors import InputError
+from .errors import InputError, SimulationError
 
 # published values of SPEC section 1 (for plots and the note, not used in any computation)
 PUBLISHED_CD = {"sphere": 0.78, "cylinder1": 1.65, "cylinder2": 1.50}
@@ -37,7 +37,7 @@ def _echo(msg, as_json):
 
 
 def _run_key(case, fs, alpha, periods):
-    payload = json.dumps({"case": case.hash, "dim": fs.dim, "dp": fs.dp, "quarter": fs.quarter, "omega": fs.omega,
+    payload = json.dumps({"case": case.hash, "dim": fs.geometry if fs.axisymmetric else fs.dim, "dp": fs.dp, "quarter": fs.quarter, "omega": fs.omega,
                           "a": fs.amplitude, "alpha": alpha, "periods": periods,
                           "boundary": fs.settings.boundary}, sort_keys=True)
     return hashlib.sha256(payload.encode()).hexdigest()[:16]
@@ -51,8 +51,10 @@ def _cached_run(path, key):
         with h5py.File(path, "r") as f:
             if "result" not in f or f["result"].attrs.get("run_key") != key:
                 return None
+            ar = f["result"].attrs.get("particle_area_range")
             return {k: f["series"][k][:] for k in ("time", "force", "heave", "velocity")} | {
-                "wall_time": float(f["result"].attrs["wall_time_s"]), "steps": int(f["result"].attrs["steps"])}
+                "wall_time": float(f["result"].attrs["wall_time_s"]), "steps": int(f["result"].attrs["steps"]),
+                "area_range": tuple(float(v) for v in ar) if ar is not None else (1.0, 1.0)}
     except OSError:
         return None
 
@@ -77,12 +79,20 @@ def _one_run(case, fs, alpha, periods, out, tag, as_json, verbose):
                    err=True, nl=False)
     import dataclasses
     fs_run = dataclasses.replace(fs, settings=dataclasses.replace(fs.settings, alpha=alpha))
-    r = forced.run(fs_run, periods, progress=progress)
+    try:
+        r = forced.run(fs_run, periods, progress=progress)
+    except RuntimeError as exc:
+        click.echo("", err=True)
+        raise SimulationError(f"{tag}: {exc}; nothing was written for this run"
+                              + (" (earlier runs of a sweep stay)" if out else "")) from None
     click.echo("", err=True)
     if r.interrupted:
         raise KeyboardInterrupt
     series = {"time": r.time, "force": r.force, "heave": r.heave, "velocity": r.velocity,
-              "wall_time": r.wall_time, "steps": r.steps}
+              "wall_time": r.wall_time, "steps": r.steps, "area_range": tuple(r.area_range)}
+    if fs.axisymmetric and not 0.5 <= r.area_range[0] <= r.area_range[1] <= 2.0:
+        _echo(f"  {tag}: warning: fluid particle areas V/dp^2 reached [{r.area_range[0]:.2f}, {r.area_range[1]:.2f}], "
+              "outside [0.5, 2] (radial drift of rings, SPEC section 5b): results near the axis are suspect", as_json)
     return series, r.snapshot, path
 
 
@@ -117,7 +127,7 @@ def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33
         resolutions = [("d_over_dp", d_over_dp if d_over_dp is not None else fh.d_over_dp)]
     visc_alpha = 0.0 if inviscid else (fh.alpha if alpha is None else alpha)
     if b33_source is None:
-        b33_source = "bem" if dim == 3 else "inviscid"
+        b33_source = "inviscid" if dim == 2 else "bem"
     if dim == 2 and b33_source == "bem" and not inviscid:
         raise InputError("--b33 = bem: BEM coefficients are three-dimensional; a 2D section needs --b33 inviscid")
     # validate every resolution before running any (nothing half-done on bad input)
@@ -128,7 +138,7 @@ def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33
                                    boundary=boundary, **kw))
     b33_bem = a33_bem = None
     coeffs = None
-    if dim == 3:
+    if dim != 2:   # 3D and axisymmetric: the whole body, as the BEM sees it
         from . import hydro
         coeffs, _ = hydro.load_coefficients(case, bem_file)
         try:
@@ -140,13 +150,16 @@ def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33
     rows = []
     for fs in setups:
         d_dp = case.body.diameter / fs.dp
-        _echo(f"{case.name}: {fs.dim}D {'quarter' if fs.quarter and fs.dim == 3 else ('half' if fs.quarter else 'full')} tank, "
+        kind = ("axisymmetric (r, z)" if fs.axisymmetric else
+                f"{fs.dim}D {'quarter' if fs.quarter and fs.dim == 3 else ('half' if fs.quarter else 'full')}")
+        _echo(f"{case.name}: {kind} tank, "
               f"dp = {fs.dp:.4g} m (D/dp = {d_dp:.3g}), {fs.counts['total']} particles "
-              f"({fs.counts['fluid']} fluid, {fs.counts['body']} body); tank half-width {fs.half_width:.3g} m "
+              f"({fs.counts['fluid']} fluid, {fs.counts['body']} body); tank {'radius' if fs.axisymmetric else 'half-width'} "
+              f"{fs.half_width:.3g} m "
               f"(wavelength {fs.wavelength:.3g} m), depth {fs.depth:.3g} m; body volume on the lattice "
               f"{fs.body_volume:.4g} vs exact {fs.body_volume_exact:.4g} "
               f"({100 * (fs.body_volume / fs.body_volume_exact - 1):+.1f} %)", as_json)
-        tag = f"{fs.dim}d_dodp{d_dp:.4g}_{'q' if fs.quarter else 'f'}"
+        tag = (f"axi_dodp{d_dp:.4g}" if fs.axisymmetric else f"{fs.dim}d_dodp{d_dp:.4g}_{'q' if fs.quarter else 'f'}")
         main_tag = tag + ("_inviscid" if visc_alpha == 0 else f"_alpha{visc_alpha:g}")
         series, snap, path = _one_run(case, fs, visc_alpha, periods, out, main_tag, as_json, verbose)
         b33_for_cd = None
@@ -163,13 +176,15 @@ def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33
                                0.0, periods, n_analysis, None, out, tag + "_inviscid", as_json, a33_bem, b33_bem)
         fit, co = _analyse(case, fs, series, n_analysis, b33_for_cd)
         row = {"case": case.name, "amplitude": fs.amplitude, "period": 2 * math.pi / fs.omega, "dp": fs.dp,
-               "d_over_dp": d_dp, "dim": fs.dim, "quarter": fs.quarter, "alpha": visc_alpha,
+               "d_over_dp": d_dp, "dim": fs.geometry if fs.axisymmetric else fs.dim, "quarter": fs.quarter,
+               "axisymmetric": fs.axisymmetric, "alpha": visc_alpha,
                "added_mass": co.added_mass, "radiation_damping": co.radiation_damping,
                "drag_coefficient": co.drag_coefficient, "b33_for_cd": b33_for_cd,
                "b33_source": b33_source if visc_alpha > 0 else None,
                "kc": 2 * math.pi * fs.amplitude / case.body.diameter, "spread": co.spread,
                "per_period": co.per_period, "particles": fs.counts["total"], "wall_time_s": series["wall_time"],
-               "steps": series["steps"], "body_volume": fs.body_volume, "body_volume_exact": fs.body_volume_exact,
+               "steps": series["steps"], "particle_area_range": list(series.get("area_range", (1.0, 1.0))),
+               "body_volume": fs.body_volume, "body_volume_exact": fs.body_volume_exact,
                "bem_added_mass": a33_bem, "bem_radiation_damping": b33_bem,
                "published_cd": PUBLISHED_CD.get(case.name)}
         if inv_series is not None:
@@ -183,7 +198,7 @@ def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33
             cd = "" if co.drag_coefficient is None else (
                 f", Cd = {co.drag_coefficient:.4g} +- {co.spread['drag_coefficient']:.2g} (B33 from {b33_source} "
                 f"= {b33_for_cd:.4g} N s/m)")
-            unit = " per m" if fs.dim == 2 else ""
+            unit = "" if fs.three_dimensional_force else " per m"
             click.echo(f"  A33 = {co.added_mass:.4g} +- {co.spread['added_mass']:.2g} kg{unit}, "
                        f"B33 = {co.radiation_damping:.4g} +- {co.spread['radiation_damping']:.2g} N s/m{unit}{cd}, "
                        f"KC = {row['kc']:.3g}; {series['wall_time']:.0f} s wall")
@@ -208,11 +223,12 @@ def _write_run(case, fs, series, snap, co, fit, alpha, periods, n_analysis, row,
     key = _run_key(case, fs, alpha, periods)
     result = row or {"added_mass": co.added_mass, "radiation_damping": co.radiation_damping, "spread": co.spread}
     result = {**result, "run_key": key, "wall_time_s": series["wall_time"], "steps": series["steps"],
-              "b1": fit.b1, "a1": fit.a1}
+              "b1": fit.b1, "a1": fit.a1, "particle_area_range": list(series.get("area_range", (1.0, 1.0)))}
     path = out / f"{case.name}_fh_{tag}.h5"
     io.write_hdf5(path, case, result, series={k: series[k] for k in ("time", "force", "heave", "velocity")},
                   units={"time": "s", "force": "N", "heave": "m", "velocity": "m/s"},
-                  meta={"dim": fs.dim, "dp": fs.dp, "particles": fs.counts["total"], "alpha": alpha})
+                  meta={"dim": fs.dim, "geometry": fs.geometry, "dp": fs.dp, "particles": fs.counts["total"],
+                        "alpha": alpha})
     _echo(f"wrote {path}", as_json)
     t = series["time"]
     w = fs.omega
@@ -220,14 +236,15 @@ def _write_run(case, fs, series, snap, co, fit, alpha, periods, n_analysis, row,
     window = t > t[-1] - n_analysis * 2 * np.pi / w
     rec = first + np.mean(series["force"][window] - first[window])   # plus the mean (buoyancy) of the window
     lin = None
-    if a33_bem is not None and fs.dim == 3:
+    if a33_bem is not None and fs.three_dimensional_force:
         k33 = case.water.density * case.water.gravity * fs.waterplane
         z, v = series["heave"], series["velocity"]
         acc = np.gradient(v, t)
         lin = np.mean(rec) + (-k33 * z - a33_bem * acc - b33_bem * v)
     fig = plots.forced_heave_figure({"time": t, "force": series["force"], "reconstructed": rec, "linear": lin,
                                      "added_mass": co.added_mass, "radiation_damping": co.radiation_damping,
-                                     "analysis_start": t[-1] - n_analysis * 2 * np.pi / w, "dim": fs.dim,
+                                     "analysis_start": t[-1] - n_analysis * 2 * np.pi / w,
+                                     "dim": 3 if fs.three_dimensional_force else 2,
                                      "title": f"{case.name} forced heave, a = {fs.amplitude:g} m, "
                                               f"T = {2 * np.pi / w:.3g} s, D/dp = {case.body.diameter / fs.dp:.3g}"})
     p = out / f"{case.name}_fh_{tag}_force.png"

@@ -4,7 +4,9 @@ Builds particle arrays (fluid blocks, tank walls with enough layers to fill
 the kernel support, obstacles, bodies), hands them to the C++ ``Simulation``
 and runs it with callbacks every N steps for output and progress.
 
-Geometry: ``dim = 3``, or ``dim = 2`` in the vertical (x, z) plane (y = 0).
+Geometry: ``dim = 3``, or ``dim = 2`` in the vertical (x, z) plane (y = 0);
+with ``axisymmetric`` the 2D plane is the meridian plane (r = x > 0, z) of a body
+of revolution and every particle a ring (SPEC section 5b).
 Lattice: particles at cell centres of spacing dp; walls are the lattice
 points outside the fluid box, in ``layers`` rows.
 
@@ -128,8 +130,11 @@ class ParticleSet:
         return int(np.sum(self.kind == kind))
 
 
-def assemble(groups, dp, dim, rho0, gravity, b, surface):
-    """Stack (points, kind, body[, ghost offsets]) groups into a ParticleSet with hydrostatic densities."""
+def assemble(groups, dp, dim, rho0, gravity, b, surface, axisymmetric=False):
+    """Stack (points, kind, body[, ghost offsets]) groups into a ParticleSet with hydrostatic densities.
+
+    axisymmetric: x is the radius and each particle a ring of mass rho0 2 pi r dp^2 (SPEC section 5b).
+    """
     pos = np.concatenate([g[0] for g in groups]) if groups else np.zeros((0, 3))
     ghost = np.concatenate([g[3] if len(g) > 3 and g[3] is not None else np.zeros_like(g[0]) for g in groups])
     kind = np.concatenate([np.full(len(g[0]), g[1], np.int32) for g in groups])
@@ -149,7 +154,14 @@ def assemble(groups, dp, dim, rho0, gravity, b, surface):
         rho[~fluid] = rb
     elif not np.any(fluid):
         rho[:] = rho0
-    mass = np.full(len(pos), rho0 * dp ** dim)
+    if axisymmetric:
+        if dim != 2:
+            raise ValueError("axisymmetric particle sets are two-dimensional (r, z)")
+        if len(pos) and not np.all(pos[:, 0] > 0):
+            raise ValueError("axisymmetric particle sets need r = x > 0 for every particle")
+        mass = rho0 * 2.0 * math.pi * pos[:, 0] * dp ** 2
+    else:
+        mass = np.full(len(pos), rho0 * dp ** dim)
     nb = int(body.max()) + 1 if len(body) and body.max() >= 0 else 0
     return ParticleSet(pos, np.zeros_like(pos), rho, mass, kind, body, nb, ghost)
 
@@ -175,6 +187,8 @@ class SolverSettings:
     damping_rate: float = 0.0    # [1/s]
     damping_box: tuple = ()      # (cx, cy, ax, ay, length): weight rises over `length` beyond |x-cx| > ax, |y-cy| > ay
     symmetry: tuple = (None, None)   # positions of the mirror planes x = ., y = . (None: none)
+    axisymmetric: bool = False   # dim 2 as the meridian plane (r = x >= 0, z), SPEC section 5b
+    relax: tuple = ()            # (until [s], rate [1/s]): start-up relaxation of all fluid velocities
 
     @property
     def h(self):
@@ -209,6 +223,11 @@ def make_simulation(settings: SolverSettings, particles: ParticleSet):
         (p.damping_box_cx, p.damping_box_cy, p.damping_box_ax, p.damping_box_ay,
          p.damping_box_length) = settings.damping_box
     sx, sy = settings.symmetry
+    p.axisymmetric = bool(settings.axisymmetric)
+    if settings.relax:
+        p.relax_until, p.relax_rate = (float(v) for v in settings.relax)
+    if settings.axisymmetric:
+        sx = None   # the axis is the mirror plane; the core sets it
     if sx is not None:
         p.sym_x_on, p.sym_x = True, float(sx)
     if sy is not None:

@@ -3,9 +3,10 @@
 // ([SPH-2]..[SPH-5]), the symplectic integrator ([SPH-7]), DBC walls, rigid
 // bodies with prescribed motion, damping zones and periodic axes.
 //
-// Geometry: dim = 3, or dim = 2 in the vertical (x, z) plane (y unused).
-// Gravity acts along -z. Designed so that an axisymmetric (r, z) mode can be
-// added as a third geometry of the same loops (x = r).
+// Geometry: dim = 3, dim = 2 in the vertical (x, z) plane (y unused), or the
+// axisymmetric meridian plane (r, z) of SPEC section 5b (dim = 2, axisymmetric,
+// x = r >= 0): the same loops with area masses, a mirror across the axis and the
+// hoop terms of [AX-1] and [AX-2]. Gravity acts along -z.
 #pragma once
 
 #include <omp.h>
@@ -51,6 +52,12 @@ struct Params {
     // symmetry planes (mirror particles, SPEC section 5): x = sym_x (fluid on x > sym_x), y = sym_y
     bool sym_x_on = false, sym_y_on = false;
     double sym_x = 0.0, sym_y = 0.0;
+    // SPEC section 5b: x is the radius r >= 0, `mass` holds ring masses m_a = rho0 2 pi r_a0 dp^2;
+    // the axis r = 0 is a mirror plane (set by the constructor)
+    bool axisymmetric = false;
+    // start-up relaxation: until relax_until [s] every fluid velocity is relaxed towards zero at
+    // relax_rate [1/s], so the lattice settles into the discrete equilibrium before the test starts
+    double relax_until = 0.0, relax_rate = 0.0;
 };
 
 // Prescribed rigid-body motion: displacement and velocity tabulated in time (linear interpolation).
@@ -105,6 +112,15 @@ public:
             if (v->size() != n) throw std::invalid_argument("Simulation: particle arrays differ in length");
         if (kind.size() != n || body.size() != n) throw std::invalid_argument("Simulation: kind/body length");
         if (p.dim != 2 && p.dim != 3) throw std::invalid_argument("Simulation: dim must be 2 or 3");
+        if (p.axisymmetric) {
+            if (p.dim != 2) throw std::invalid_argument("Simulation: the axisymmetric geometry needs dim = 2 (r, z)");
+            if (p.periodic[0]) throw std::invalid_argument("Simulation: the radius cannot be periodic");
+            if (p.sym_x_on) throw std::invalid_argument("Simulation: axisymmetric: the x mirror plane is the axis r = 0");
+            for (std::size_t a = 0; a < n; ++a)
+                if (!(x[a] > 0.0)) throw std::invalid_argument("Simulation: axisymmetric: every particle needs r = x > 0");
+            p.sym_x_on = true;   // the axis: mirror neighbours at (-r, z), radial velocity reversed
+            p.sym_x = 0.0;
+        }
         if (!(p.h > 0) || !(p.c0 > 0) || !(p.rho0 > 0) || !(p.dp > 0)) throw std::invalid_argument("Simulation: h, c0, rho0, dp must be > 0");
         if (nbodies < 0) throw std::invalid_argument("Simulation: nbodies < 0");
         bodies.resize(nbodies);
@@ -125,6 +141,7 @@ public:
         is_bound_.resize(n);
         acc_x_.resize(n); acc_y_.resize(n); acc_z_.resize(n); arho_.resize(n); visc_.resize(n); press_.resize(n);
         sort();
+        refresh_pair_mass();
     }
 
     std::size_t size() const { return x.size(); }
@@ -143,6 +160,7 @@ public:
         time = t;
         steps = nsteps;
         sort();
+        refresh_pair_mass();
     }
 
     // mDBC ghost offsets, given in the original particle order (by id).
@@ -161,6 +179,7 @@ public:
         const bool mdbc = p.boundary == 1;
         // forces at t^n
         sort();
+        refresh_pair_mass();
         if (mdbc) boundary_pass();
         interact(false);
         double dt = time_step();
@@ -182,6 +201,7 @@ public:
         place_bodies(time + h2);
         // forces at t^{n+1/2}
         sort();
+        refresh_pair_mass();
         if (mdbc) boundary_pass();
         interact(true);
         record_body_forces(time + h2);
@@ -203,6 +223,7 @@ public:
         place_bodies(time);
         apply_damping(dt);
         wrap_periodic();
+        refresh_pair_mass();
         ++steps;
         check();
         return dt;
@@ -229,7 +250,7 @@ public:
             double num = 0, den = 0;
             for_point_neighbours(px[g], py[g], pz[g], -1, true,
                                  [&](std::int64_t b, double, double, double, double r2, double, double, double) {
-                double w = kernel.w(std::sqrt(r2)) * mass[b] / rho[b];
+                double w = kernel.w(std::sqrt(r2)) * pm_[b] / rho[b];
                 num += w * pressure(rho[b], p.rho0, b_eos_);
                 den += w;
             });
@@ -248,7 +269,7 @@ public:
             double w[3] = {0, 0, 0};
             for_neighbours(a, [&](std::int64_t b, double dx, double dy, double dz, double r2, double fk, double sx, double sy) {
                 (void)r2;
-                double vol = mass[b] / rho[b];
+                double vol = pm_[b] / rho[b];
                 double ux = sx * vx[b] - vx[a], uy = sy * vy[b] - vy[a], uz = vz[b] - vz[a];   // v_ba
                 // curl v ~ sum V_b v_ba x grad_a W_ab
                 double gx = dx * fk, gy = dy * fk, gz = dz * fk;
@@ -294,7 +315,22 @@ public:
         return out;
     }
     std::vector<double> last_density_rate() const { return arho_; }
-    void compute_rates() { sort(); interact(false); }
+
+    // SPEC section 5b area monitor: fluid particle area V_a / dp^2 = mu_a / (rho_a dp^2):
+    // {min, max, number of fluid particles outside [0.5, 2]} (1, 1, 0 outside the axisymmetric mode).
+    std::vector<double> area_monitor() const {
+        if (!p.axisymmetric) return {1.0, 1.0, 0.0};
+        double lo = std::numeric_limits<double>::infinity(), hi = 0.0, out = 0.0;
+        const double dp2 = p.dp * p.dp;
+        for (std::size_t a = 0; a < size(); ++a) {
+            if (kind[a] != FLUID) continue;
+            const double v = pm_[a] / (rho[a] * dp2);
+            lo = std::min(lo, v); hi = std::max(hi, v);
+            if (v < 0.5 || v > 2.0) out += 1.0;
+        }
+        return {lo, hi, out};
+    }
+    void compute_rates() { sort(); refresh_pair_mass(); interact(false); }
 
 private:
     double b_eos_ = 0.0, eta2_ = 0.0;
@@ -306,6 +342,26 @@ private:
     std::vector<std::int64_t> lscratch_;
     std::vector<double> body_f_;   // per body: fx, fy, fz, mx, my, mz
     std::vector<int> is_bound_;
+    std::vector<double> pm_;       // the mass the pair sums use: m_b, or the area mass mu_b (axisymmetric)
+
+    // SPEC section 5b: area mass mu_a = m_a / (2 pi r_a) from the current radius (the mirror
+    // image of a particle carries the same mu); in 2D and 3D the particle mass itself.
+    void refresh_pair_mass() {
+        const std::int64_t n = static_cast<std::int64_t>(size());
+        pm_.resize(n);
+        if (!p.axisymmetric) { std::copy(mass.begin(), mass.end(), pm_.begin()); return; }
+        const double floor_r = 1e-3 * p.dp;   // a particle on the axis itself (never placed there)
+        constexpr double two_pi = 6.283185307179586;
+#pragma omp parallel for schedule(static)
+        for (std::int64_t a = 0; a < n; ++a) pm_[a] = mass[a] / (two_pi * std::max(std::fabs(x[a]), floor_r));
+    }
+
+    // Weight of u/r against du/dr in the hoop term of [AX-1]: 0 at r = 0, 1 from r = 2h on
+    // (smoothstep), so 1/r never blows up near the axis (SPEC section 5b).
+    double axis_blend(double r) const {
+        double s = std::min(std::fabs(r) / (2.0 * p.h), 1.0);
+        return s * s * (3.0 - 2.0 * s);
+    }
 
     template <class T>
     void permute(std::vector<T>& v, std::vector<T>& tmp) {
@@ -370,6 +426,16 @@ private:
     // drho_a/dt = sum_b m_b v_ab . grad_a W_ab) with diffusion [SPH-5] for all.
     // Walls and bodies obey continuity from fluid neighbours only (DBC).
     // Body forces are accumulated as the exact opposite of what the fluid receives.
+    //
+    // Axisymmetric (SPEC section 5b): the same sums with area masses mu_b in place of m_b
+    // (mirror neighbours across the axis carry the same mu). [AX-1] adds the hoop term
+    // -rho_a u_a / r_a, blended within 2h of the axis towards -rho_a du/dr (its limit, u being
+    // odd in r) with du/dr = sum_b V_b (u_b - u_a) dW/dr / sum_b V_b (r_b - r_a) dW/dr.
+    // [AX-2]: the area form - sum_b mu_b (P_a + P_b)/(rho_a rho_b) grad_a W_ab everywhere
+    // (no hoop term, no force for uniform pressure). The ring form of the SPEC, whose hoop
+    // term P_a/(rho_a r_a) cancels sum_b mu_b (r_b/r_a) P_a/rho_a^2 grad W only to the lattice's
+    // accuracy, left a radial acceleration of about 1 % of P/(rho r) in a still tank (0.2-1.9
+    // m/s^2 at 0.3 m depth), so it is not used. Viscosity: mu_b Pi_ab, as in 2D.
     void interact(bool record_bodies) {
         const std::int64_t n = static_cast<std::int64_t>(size());
 #pragma omp parallel for schedule(static)
@@ -378,6 +444,7 @@ private:
         const double dcoef = 2.0 * p.delta * h * c0;
         const bool fourtakas = p.diffusion == static_cast<int>(Diffusion::FOURTAKAS);
         const bool diffuse = p.diffusion != static_cast<int>(Diffusion::NONE) && p.delta > 0;
+        const bool axi = p.axisymmetric;
         const int nb = static_cast<int>(bodies.size());
         const int nthreads = omp_get_max_threads();
         std::vector<double> bf(static_cast<std::size_t>(nthreads) * nb * 6, 0.0);
@@ -386,7 +453,7 @@ private:
             double* mybf = bf.data() + static_cast<std::size_t>(omp_get_thread_num()) * nb * 6;
 #pragma omp for schedule(dynamic, 64)
             for (std::int64_t a = 0; a < n; ++a) {
-                double ax = 0, ay = 0, az = 0, ar = 0, vmax = 0;
+                double ax = 0, ay = 0, az = 0, ar = 0, vmax = 0, dudr = 0, drdr = 0;
                 const bool fluid_a = kind[a] == FLUID;
                 const double rhoa = rho[a], pa = press_[a];
                 for_neighbours(a, !fluid_a, [&](std::int64_t b, double dx, double dy, double dz, double r2, double fk, double sx, double sy) {
@@ -394,8 +461,8 @@ private:
                     if (!fluid_a && !fluid_b) return;   // boundary-boundary pairs do not interact
                     const double ux = vx[a] - sx * vx[b], uy = vy[a] - sy * vy[b], uz = vz[a] - vz[b];
                     const double vr = ux * dx + uy * dy + uz * dz;
-                    const double mb = mass[b], rhob = rho[b];
-                    // [SPH-4]
+                    const double mb = pm_[b], rhob = rho[b];
+                    // [SPH-4] ([AX-1]: its (r, z) divergence part)
                     ar += mb * vr * fk;
                     if (diffuse && fluid_a && fluid_b) {
                         double drho = rhob - rhoa;
@@ -405,7 +472,11 @@ private:
                     double mu = std::fabs(h * vr / (r2 + eta2));
                     if (mu > vmax) vmax = mu;
                     if (!fluid_a) return;
-                    // [SPH-2] with [SPH-3]
+                    if (axi) {
+                        dudr -= mb / rhob * ux * dx * fk;   // sum V_b (u_b - u_a) dW/dr
+                        drdr -= mb / rhob * dx * dx * fk;   // sum V_b (r_b - r_a) dW/dr (1 with full support)
+                    }
+                    // [SPH-2] with [SPH-3] ([AX-2] area form)
                     const double pib = artificial_viscosity(vr, r2, h, eta2, p.alpha, c0, 0.5 * (rhoa + rhob));
                     const double s = -mb * ((pa + press_[b]) / (rhoa * rhob) + pib) * fk;
                     ax += s * dx; ay += s * dy; az += s * dz;
@@ -422,6 +493,13 @@ private:
                         o[3] += ry * fz - rz * fy; o[4] += rz * fx - rx * fz; o[5] += rx * fy - ry * fx;
                     }
                 });
+                if (axi && fluid_a) {
+                    // [AX-1] hoop term; near the axis u/r -> du/dr
+                    const double ra = x[a];
+                    const double beta = axis_blend(ra);
+                    const double grad_u = drdr > 0.2 ? dudr / drdr : dudr;
+                    ar -= rhoa * (beta * vx[a] / ra + (1.0 - beta) * grad_u);
+                }
                 acc_x_[a] = fluid_a ? ax : 0.0;
                 acc_y_[a] = fluid_a ? ay : 0.0;
                 acc_z_[a] = fluid_a ? az - p.gravity : 0.0;
@@ -432,6 +510,12 @@ private:
         body_f_.assign(static_cast<std::size_t>(nb) * 6, 0.0);
         for (int t = 0; t < nthreads; ++t)
             for (int k = 0; k < nb * 6; ++k) body_f_[k] += bf[static_cast<std::size_t>(t) * nb * 6 + k];
+        if (axi) {
+            // rings: the radial components cancel round the axis and no moment survives; only
+            // the axial force (the sum above, which integrates p n_z 2 pi r ds) is kept
+            for (int k = 0; k < nb; ++k)
+                for (int c : {0, 1, 3, 4, 5}) body_f_[6 * k + c] = 0.0;
+        }
     }
 
     // mDBC boundary pass (SPEC section 5; English et al. 2022, Comp. Part. Mech. 9, 1):
@@ -457,14 +541,14 @@ private:
                                                           double, double, double) {
                 double r = std::sqrt(r2);
                 double w = kernel.w(r), fk = kernel.f(r);
-                double vb = mass[b] / rho[b];
+                double vb = pm_[b] / rho[b];
                 const double e[4] = {1.0, -dx, -dy, -dz};               // (1, x_b - x_g)
                 const double g[4] = {w, dx * fk, dy * fk, dz * fk};     // (W, grad_g W)
                 for (int i = 0; i < 4; ++i) {
                     for (int j = 0; j < 4; ++j) m[i][j] += vb * g[i] * e[j];
-                    rhs[i] += mass[b] * g[i];
+                    rhs[i] += pm_[b] * g[i];
                 }
-                shep_num += mass[b] * w;
+                shep_num += pm_[b] * w;
                 shep_den += vb * w;
                 ++count;
             });
@@ -557,6 +641,13 @@ private:
     }
 
     void apply_damping(double dt) {
+        if (time < p.relax_until && p.relax_rate > 0) {
+            const double f = std::max(0.0, 1.0 - p.relax_rate * dt);
+            const std::int64_t n = static_cast<std::int64_t>(size());
+#pragma omp parallel for schedule(static)
+            for (std::int64_t a = 0; a < n; ++a)
+                if (kind[a] == FLUID) { vx[a] *= f; vy[a] *= f; vz[a] *= f; }
+        }
         if (p.damping_rate <= 0) return;   // zones along x and the box zone share the rate
         const std::int64_t n = static_cast<std::int64_t>(size());
         auto weight = [](double xv, double x0, double x1) {

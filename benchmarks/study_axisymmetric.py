@@ -1,0 +1,90 @@
+"""Verification ladder of the axisymmetric (r, z) SPH mode (SPEC section 5b, issue 6).
+
+(a) still cylindrical tank: bottom pressure / (rho g d), rms and max radial velocity /
+    sqrt(g d), density noise near the axis and elsewhere, particle area range; two
+    resolutions, h = sqrt(2) dp and 1.2 sqrt(2) dp.
+(b) J0 standing wave: period against omega^2 = g k tanh(k d) at three resolutions,
+    beside the planar cos mode of the same code.
+(c) forced heave of cylinder2 (D/dp = 20, two periods), inviscid and alpha = 0.01:
+    whether it runs, and when it stops if not.
+
+Run alone (OpenMP threads spin): python benchmarks/study_axisymmetric.py [--quick]
+Writes benchmarks/study_axisymmetric.json.
+"""
+from __future__ import annotations
+
+import argparse
+import math
+import time
+
+from _common import write
+
+from wecpipe import axiverify, forced
+from wecpipe.cases import load_case
+
+
+def still(quick):
+    rows = []
+    for dp in ((0.02,) if quick else (0.02, 0.01)):
+        for coefh in (1.0, 1.2):
+            try:
+                r = axiverify.still_tank(0.3, 0.3, dp, t_end=4.0, settle=2.0, coefh=coefh)
+                r["status"] = "ok"
+            except RuntimeError as exc:
+                r = {"dp": dp, "status": str(exc)}
+            r["coefh"] = coefh
+            rows.append(r)
+            print(f"(a) still tank dp = {dp} coefh = {coefh}: " + (
+                f"p/(rho g d) = {[round(v, 4) for v in r['bottom_pressure_ratio']]}, "
+                f"u_rms = {r['radial_velocity_rms']:.2e}, u_max = {r['radial_velocity_max']:.2e} sqrt(g d), "
+                f"density noise axis/rest = {r['density_noise_axis']:.1e}/{r['density_noise_rest']:.1e}, "
+                f"area {r['area_range']}, {r['wall_time_s']:.0f} s" if r["status"] == "ok" else r["status"]),
+                flush=True)
+    return rows
+
+
+def standing(quick):
+    rows = []
+    for dp in ((0.025, 0.0125) if quick else (0.025, 0.0125, 0.00625)):
+        for axi in (True, False):
+            r = axiverify.standing_wave(0.5, 0.25, dp, periods=3.0, axisymmetric=axi)
+            r.pop("time")
+            r.pop("modal_velocity")
+            rows.append(r)
+            print(f"(b) standing wave {'J0 (axi)' if axi else 'cos (planar)'} dp = {dp}: T_sph = "
+                  f"{r['period_sph']:.4f} s vs {r['period_theory']:.4f} s ({100 * r['period_error']:+.2f} %), "
+                  f"amplitude ratio per period {r['decay_per_period'] ** (1 / 2):.3f}, {r['wall_time_s']:.0f} s",
+                  flush=True)
+    return rows
+
+
+def forced_heave():
+    case = load_case("cases/cylinder2.toml")
+    rows = []
+    for alpha in (0.0, 0.01):
+        fs = forced.setup(case, dim="axi", d_over_dp=20, alpha=alpha)
+        t0 = time.perf_counter()
+        try:
+            run = forced.run(fs, 2, snapshot=False)
+            fit, co = forced.analyse(run, case, 1)
+            status = f"ok: A33 = {co.added_mass:.3g} kg, B33 = {co.radiation_damping:.3g} N s/m"
+        except RuntimeError as exc:
+            status = str(exc)
+        wall = time.perf_counter() - t0
+        rows.append({"case": "cylinder2", "d_over_dp": 20, "alpha": alpha, "particles": fs.counts["total"],
+                     "status": status, "wall_time_s": wall})
+        print(f"(c) cylinder2 axi D/dp = 20, alpha = {alpha}: {status} ({wall:.0f} s)", flush=True)
+    return rows
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--quick", action="store_true", help="coarse resolutions only")
+    args = ap.parse_args()
+    out = {"still_tank": still(args.quick), "standing_wave": standing(args.quick),
+           "forced_heave": forced_heave()}
+    write("study_axisymmetric", out)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,127 @@
+"""Axisymmetric (r, z) SPH mode (SPEC section 5b): still tank, standing wave, ring-mass forces,
+and the forced-heave set-up's checks. Coarse versions of benchmarks/study_axisymmetric.py."""
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+from click.testing import CliRunner
+
+from wecpipe import axiverify, forced, sph
+from wecpipe.cases import CaseError, load_case, parse_case
+from wecpipe.cli import cli
+
+SMALL = """
+name = "small"
+[body]
+shape = "{shape}"
+diameter = 0.2
+draft = 0.1
+[water]
+depth = 0.3
+[forced_heave]
+amplitude = 0.02
+period = 0.8
+d_over_dp = 20
+tank_wavelengths = 0.6
+damping_wavelengths = 0.3
+coefsound = 10
+"""
+
+
+def test_ring_masses_and_area_mass_of_a_uniform_lattice():
+    # m_a = rho0 2 pi r_a dp^2: the ring masses of a lattice filling r < R, 0 < z < H add up to
+    # rho0 pi R^2 H exactly (midpoint rule in r is exact for the linear integrand 2 pi r)
+    dp, R, H = 0.01, 0.2, 0.1
+    pts = sph.lattice((0.0, 0.0, -H), (R, 0.0, 0.0), dp, 2)
+    ps = sph.assemble([(pts, sph.FLUID, -1)], dp, 2, 1000.0, 9.81, 1e5, 0.0, axisymmetric=True)
+    np.testing.assert_allclose(ps.mass.sum(), 1000.0 * math.pi * R ** 2 * H, rtol=1e-12)
+    with pytest.raises(ValueError, match="r = x > 0"):
+        sph.assemble([(pts - [R, 0, 0], sph.FLUID, -1)], dp, 2, 1000.0, 9.81, 1e5, 0.0, axisymmetric=True)
+    # the core's area monitor sees V/dp^2 = 1 on the initial lattice
+    st = sph.SolverSettings(dim=2, dp=dp, c0=10.0, lo=(0, 0, -H), hi=(R, 0, 0.05), axisymmetric=True)
+    sim = sph.make_simulation(st, ps)
+    lo, hi, outside = sim.area_monitor()
+    assert abs(lo - 1) < 2e-3 and abs(hi - 1) < 2e-3 and outside == 0   # density is hydrostatic, not rho0
+
+
+def test_still_cylindrical_tank_pressure_and_radial_velocity():
+    # SPEC section 5b ladder (a): 0.3 m deep, R = 0.3 m, dp = 0.01 m (30 particles deep),
+    # h = sqrt(2) dp. The bottom pressure (time mean over 1.5-3 s at r = dp/2, R/2, R - 2 dp)
+    # must be within 1 % of rho g d, the rms radial velocity below 1e-3 sqrt(g d). Measured:
+    # 0.999-1.003 and 4e-4. (With h = 1.2 sqrt(2) dp the tank drifts; see the issue note.)
+    r = axiverify.still_tank(0.3, 0.3, 0.01, t_end=3.0, settle=1.5, coefh=1.0)
+    np.testing.assert_allclose(r["bottom_pressure_ratio"], 1.0, atol=0.01)
+    assert r["radial_velocity_rms"] < 1e-3
+    assert 0.9 < r["area_range"][0] <= r["area_range"][1] < 1.1
+
+
+def test_axisymmetric_standing_wave_period():
+    # ladder (b): eta = A J0(k r) sin(omega t), k R = 3.8317, R = 0.5 m, d = 0.25 m, A = 5 mm,
+    # dp = 0.025 m (10 particles deep), h = 1.2 sqrt(2) dp: period within 2 % of
+    # omega^2 = g k tanh(k d) (measured +0.6 %; 2 % is the issue's tolerance).
+    r = axiverify.standing_wave(0.5, 0.25, 0.025, periods=3.0)
+    assert abs(r["period_error"]) < 0.02, r["period_sph"]
+    # the same code without the ring terms on the planar mode cos(pi x / R): also within 2 %
+    p = axiverify.standing_wave(0.5, 0.25, 0.025, periods=3.0, axisymmetric=False)
+    assert abs(p["period_error"]) < 0.02, p["period_sph"]
+
+
+@pytest.mark.parametrize("shape,tol", [("cylinder", 0.03), ("sphere", 0.07)])
+def test_buoyancy_of_a_body_at_rest_from_ring_forces(shape, tol):
+    # the force on the body integrates p n_z 2 pi r ds: at rest it must be the buoyancy
+    # rho g V (lattice volume). D/dp = 20; SPH's wall offset costs a few per cent there:
+    # measured +2.0 % (cylinder) and +5.5 % (hemisphere, a staircase surface)
+    case = parse_case(SMALL.format(shape=shape), "s.toml")   # the sphere's draft 0.1 m is its radius
+    fs = forced.setup(case, dim="axi")
+    assert fs.symmetry_factor == 1.0 and fs.axisymmetric
+    sim = sph.make_simulation(fs.settings, fs.particles)
+    sim.run_until(1.0, 10 ** 9)
+    bf = sim.body_forces(0)
+    t, fz = np.asarray(bf["time"]), np.asarray(bf["fz"])
+    f = fz[t > 0.5].mean()
+    np.testing.assert_allclose(f / (1000 * 9.81 * fs.body_volume), 1.0, atol=tol)
+    assert np.all(np.asarray(bf["fx"]) == 0.0)   # rings: no net radial force is reported
+
+
+def test_lattice_measures_of_the_axisymmetric_body():
+    case = parse_case(SMALL.format(shape="cylinder"), "s.toml")
+    fs = forced.setup(case, dim="axi")
+    # cylinder on a lattice aligned with r = 0 and the still level: volume and waterplane exact
+    np.testing.assert_allclose(fs.body_volume, math.pi * 0.01 * 0.1, rtol=1e-12)
+    np.testing.assert_allclose(fs.waterplane_lattice, math.pi * 0.01, rtol=1e-12)
+    assert fs.settings.axisymmetric and fs.settings.symmetry == (None, None)
+    assert np.all(fs.particles.pos[:, 0] > 0)
+
+
+def test_axisymmetric_refusals(tmp_path):
+    case = parse_case(SMALL.format(shape="cylinder"), "s.toml")
+    with pytest.raises(CaseError, match="no full tank"):
+        forced.setup(case, dim="axi", quarter=False)
+    box = dataclasses.replace(case, body=dataclasses.replace(case.body, shape="box"))
+    with pytest.raises(CaseError, match="body of revolution"):
+        forced.setup(box, dim="axi")
+    p = tmp_path / "s.toml"
+    p.write_text(SMALL.format(shape="cylinder"))
+    r = CliRunner().invoke(cli, ["forced-heave", str(p), "--axisymmetric", "--dim", "2"])
+    assert r.exit_code == 2 and "--axisymmetric" in r.output and "Traceback" not in r.output
+    r = CliRunner().invoke(cli, ["forced-heave", str(p), "--axisymmetric", "--full"])
+    assert r.exit_code == 2 and "no full tank" in r.output
+
+
+def test_shipped_cases_are_bodies_of_revolution():
+    for name in ("sphere", "cylinder1", "cylinder2"):
+        assert load_case(f"cases/{name}.toml").body.axisymmetric
+
+
+def test_an_sph_instability_is_a_one_line_error(tmp_path, monkeypatch):
+    # the solver's instability check (SPEC section 5) reaches the user as one line, exit 1
+    def unstable(*a, **k):
+        raise RuntimeError("SPH instability at step 12 (t = 0.01 s): particle 3: density outside [0.7, 1.3] rho0")
+    monkeypatch.setattr(forced, "run", unstable)
+    p = tmp_path / "s.toml"
+    p.write_text(SMALL.format(shape="cylinder"))
+    r = CliRunner().invoke(cli, ["forced-heave", str(p), "--axisymmetric", "--inviscid", "--out", str(tmp_path / "o")])
+    assert r.exit_code == 1, r.output
+    assert "SPH instability at step 12" in r.output and "Traceback" not in r.output
+    assert not list((tmp_path / "o").glob("*.h5"))
