@@ -47,9 +47,15 @@ def standing(quick):
     rows = []
     for dp in ((0.025, 0.0125) if quick else (0.025, 0.0125, 0.00625)):
         for axi in (True, False):
-            r = axiverify.standing_wave(0.5, 0.25, dp, periods=3.0, axisymmetric=axi)
+            try:
+                r = axiverify.standing_wave(0.5, 0.25, dp, periods=3.0, axisymmetric=axi)
+            except RuntimeError as exc:
+                rows.append({"dp": dp, "axisymmetric": axi, "status": str(exc)})
+                print(f"(b) standing wave {'J0 (axi)' if axi else 'cos (planar)'} dp = {dp}: {exc}", flush=True)
+                continue
             r.pop("time")
             r.pop("modal_velocity")
+            r["status"] = "ok"
             rows.append(r)
             print(f"(b) standing wave {'J0 (axi)' if axi else 'cos (planar)'} dp = {dp}: T_sph = "
                   f"{r['period_sph']:.4f} s vs {r['period_theory']:.4f} s ({100 * r['period_error']:+.2f} %), "
