@@ -151,6 +151,14 @@ PYBIND11_MODULE(_core, m) {
         .def("probe_pressure", [](Simulation& s, Arr px, Arr py_, Arr pz) { return arr(s.probe_pressure(vec(px), vec(py_), vec(pz))); })
         .def("neighbour_counts", [](Simulation& s, bool brute) { return arr(s.neighbour_counts(brute)); })
         .def("fluid_momentum", &Simulation::fluid_momentum)
+        .def("precision_study", [](Simulation& s) {
+            auto r = s.precision_study();
+            py::dict d;
+            d["acc_double"] = arr(r[0]); d["drho_double"] = arr(r[1]);
+            d["acc_single"] = arr(r[2]); d["drho_single"] = arr(r[3]);
+            d["kind"] = arr(s.kind);
+            return d;
+        }, "fluid rates in double and with the pair terms in float (issue 3 precision study)")
         .def("area_monitor", &Simulation::area_monitor,
              "axisymmetric: fluid particle area V/dp^2 as (min, max, count outside [0.5, 2])")
         .def("last_acceleration", [](const Simulation& s) { auto v = s.last_acceleration(); return arr(v); })

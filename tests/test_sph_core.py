@@ -206,3 +206,29 @@ def test_mdbc_leaves_smaller_gap_than_dbc():
     assert g_dbc > 1.0
     assert g_mdbc < 0.8
     assert g_mdbc < 0.6 * g_dbc
+
+
+def test_single_precision_rates_agree_with_double_to_float_accuracy():
+    # issue 3 precision study: on a 2D dam break after 100 steps the float evaluation of the
+    # pair terms must differ from double (it is a real float path, not a copy of the numbers)
+    # and agree to float accuracy amplified by the pressure's cancellation: B ((rho/rho0)^7 - 1)
+    # loses about log10(7 / 0.007) = 3 digits of float's 7, so a relative error near 1e-4..1e-3
+    # is expected; 1e-2 would mean a wrong term.
+    from wecpipe.simulate import build_particles, load_sph_case
+    case = load_sph_case("cases/dambreak2d.toml")
+    sim = sph.make_simulation(case.settings, build_particles(case))
+    for _ in range(100):
+        sim.step()
+    d = sim.precision_study()
+    f = np.asarray(d["kind"]) == sph.FLUID
+    ad = np.asarray(d["acc_double"]).reshape(-1, 3)[f]
+    af = np.asarray(d["acc_single"]).reshape(-1, 3)[f]
+    scale = np.sqrt(np.mean(np.sum((ad - [0, 0, -9.81]) ** 2, axis=1)))
+    err = np.sqrt(np.mean(np.sum((af - ad) ** 2, axis=1))) / scale
+    assert 1e-7 < err < 1e-2, err
+    dd, df = np.asarray(d["drho_double"])[f], np.asarray(d["drho_single"])[f]
+    derr = np.sqrt(np.mean((df - dd) ** 2)) / np.sqrt(np.mean(dd ** 2))
+    assert 1e-8 < derr < 1e-2, derr
+    # the double pass is the solver's own: it matches compute_rates on the same state
+    sim.compute_rates()
+    np.testing.assert_allclose(np.asarray(sim.last_acceleration()).reshape(-1, 3)[f], ad, rtol=0, atol=1e-12)

@@ -6,18 +6,21 @@
 namespace wec::sph {
 
 // [SPH-6] Tait equation of state: P = B ((rho/rho0)^gamma - 1), B = c0^2 rho0 / gamma, gamma = 7.
-inline double pressure(double rho, double rho0, double b) {
-    double r = rho / rho0;
-    double r2 = r * r, r4 = r2 * r2;
-    return b * (r4 * r2 * r - 1.0);
+// (All terms are templates on the floating-point type: the solver uses double; the
+// precision study evaluates them in float.)
+template <class T>
+inline T pressure(T rho, T rho0, T b) {
+    T r = rho / rho0;
+    T r2 = r * r, r4 = r2 * r2;
+    return b * (r4 * r2 * r - T(1));
 }
 
 // [SPH-3] Monaghan artificial viscosity Pi_ab (only for approaching pairs, v_ab . r_ab < 0):
 // Pi_ab = -alpha cbar mu_ab / rhobar, mu_ab = h v_ab.r_ab / (r^2 + eta^2). Monaghan (1992).
-inline double artificial_viscosity(double vr, double r2, double h, double eta2, double alpha, double cbar,
-                                   double rhobar) {
-    if (vr >= 0.0 || alpha == 0.0) return 0.0;
-    double mu = h * vr / (r2 + eta2);
+template <class T>
+inline T artificial_viscosity(T vr, T r2, T h, T eta2, T alpha, T cbar, T rhobar) {
+    if (vr >= T(0) || alpha == T(0)) return T(0);
+    T mu = h * vr / (r2 + eta2);
     return -alpha * cbar * mu / rhobar;
 }
 
@@ -26,7 +29,8 @@ inline double artificial_viscosity(double vr, double r2, double h, double eta2, 
 //   (rhoD_b - rhoD_a) (r_ba . grad_a W_ab) / (r^2 + eta^2) (m_b / rho_b).
 // With grad_a W_ab = r_ab F (F < 0), r_ba . grad_a W_ab = -r^2 F > 0: a particle
 // denser than its neighbours loses density.
-inline double diffusion_term(double drho_dyn, double r2, double fk, double eta2, double mb, double rhob) {
+template <class T>
+inline T diffusion_term(T drho_dyn, T r2, T fk, T eta2, T mb, T rhob) {
     return drho_dyn * (-r2 * fk) / (r2 + eta2) * (mb / rhob);
 }
 
@@ -35,10 +39,11 @@ inline double diffusion_term(double drho_dyn, double r2, double fk, double eta2,
 // x = rho0 g dz / B is about 1e-3 for neighbours (dz < 2h, c0 >= 10 sqrt(g d)), so the
 // binomial series to third order (relative error 2e-5 at |x| = 0.05, 4e-10 at 1e-3)
 // replaces std::pow on the hot path; larger |x| falls back to pow.
-inline double hydrostatic_density_difference(double za, double zb, double rho0, double g, double b) {
-    const double x = rho0 * g * (za - zb) / b;
-    if (std::fabs(x) > 0.05) return rho0 * (std::pow(1.0 + x, 1.0 / 7.0) - 1.0);
-    return rho0 * x * (1.0 / 7.0 + x * (-3.0 / 49.0 + x * (13.0 / 343.0)));
+template <class T>
+inline T hydrostatic_density_difference(T za, T zb, T rho0, T g, T b) {
+    const T x = rho0 * g * (za - zb) / b;
+    if (std::fabs(x) > T(0.05)) return rho0 * (std::pow(T(1) + x, T(1) / T(7)) - T(1));
+    return rho0 * x * (T(1) / T(7) + x * (T(-3) / T(49) + x * (T(13) / T(343))));
 }
 
 }  // namespace wec::sph

@@ -29,11 +29,16 @@ struct Kernel {
 
     // F(r) with grad_a W_ab = r_ab F(r): dW/dr = -5 alpha q (1 - q/2)^3 / h, so
     // F = (dW/dr)/r = -5 alpha (1 - q/2)^3 / h^2 (finite at r = 0).
-    double f(double r) const {
-        double q = r / h;
-        if (q >= 2.0) return 0.0;
-        double t = 1.0 - 0.5 * q;
-        return -5.0 * alpha * t * t * t / (h * h);
+    double f(double r) const { return f_as<double>(r); }
+
+    // F in the arithmetic of T (float for the precision study)
+    template <class T>
+    T f_as(T r) const {
+        const T hh = static_cast<T>(h);
+        T q = r / hh;
+        if (q >= T(2)) return T(0);
+        T t = T(1) - T(0.5) * q;
+        return T(-5) * static_cast<T>(alpha) * t * t * t / (hh * hh);
     }
 };
 

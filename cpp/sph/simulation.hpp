@@ -332,6 +332,58 @@ public:
     }
     void compute_rates() { sort(); refresh_pair_mass(); interact(false); }
 
+    // Precision study (issue 3): the fluid rates of [SPH-2]..[SPH-5] at the current state in
+    // double (the solver's pass) and again with every pair term in float (positions kept in
+    // double, separations rounded to float, as DualSPHysics does). Returns, per particle in the
+    // current order, acceleration (3 values) and density rate in double then in float:
+    // {acc_d (3n), drho_d (n), acc_f (3n), drho_f (n)}; boundary particles carry zeros.
+    std::vector<std::vector<double>> precision_study() {
+        sort();
+        refresh_pair_mass();
+        if (p.boundary == 1) boundary_pass();
+        interact(false);
+        const std::int64_t n = static_cast<std::int64_t>(size());
+        std::vector<double> acc_d(3 * n), drho_d(n), acc_f(3 * n, 0.0), drho_f(n, 0.0);
+        for (std::int64_t a = 0; a < n; ++a) {
+            const bool fl = kind[a] == FLUID;
+            acc_d[3 * a] = fl ? acc_x_[a] : 0.0; acc_d[3 * a + 1] = fl ? acc_y_[a] : 0.0;
+            acc_d[3 * a + 2] = fl ? acc_z_[a] : 0.0; drho_d[a] = fl ? arho_[a] : 0.0;
+        }
+        using F = float;
+        const F rho0 = F(p.rho0), beos = F(b_eos_), h = F(p.h), c0 = F(p.c0), eta2 = F(eta2_), g = F(p.gravity);
+        const F alpha = F(p.alpha), dcoef = F(2.0 * p.delta * p.h * p.c0);
+        const bool fourtakas = p.diffusion == static_cast<int>(Diffusion::FOURTAKAS);
+        const bool diffuse = p.diffusion != static_cast<int>(Diffusion::NONE) && p.delta > 0;
+        std::vector<F> pf(n);
+        for (std::int64_t a = 0; a < n; ++a) pf[a] = pressure(F(rho[a]), rho0, beos);
+#pragma omp parallel for schedule(dynamic, 64)
+        for (std::int64_t a = 0; a < n; ++a) {
+            if (kind[a] != FLUID) continue;
+            F ax = 0, ay = 0, az = 0, ar = 0;
+            const F rhoa = F(rho[a]), pa = pf[a];
+            for_neighbours(a, false, [&](std::int64_t b, double dxd, double dyd, double dzd, double, double, double sx, double sy) {
+                const F dx = F(dxd), dy = F(dyd), dz = F(dzd);
+                const F r2 = dx * dx + dy * dy + dz * dz;
+                const F fk = kernel.f_as<F>(std::sqrt(r2));
+                const F ux = F(vx[a]) - F(sx) * F(vx[b]), uy = F(vy[a]) - F(sy) * F(vy[b]), uz = F(vz[a]) - F(vz[b]);
+                const F vr = ux * dx + uy * dy + uz * dz;
+                const F mb = F(pm_[b]), rhob = F(rho[b]);
+                ar += mb * vr * fk;
+                if (diffuse && kind[b] == FLUID) {
+                    F drho = rhob - rhoa;
+                    if (fourtakas) drho -= hydrostatic_density_difference(F(z[a]), F(z[b]), rho0, g, beos);
+                    ar += dcoef * diffusion_term(drho, r2, fk, eta2, mb, rhob);
+                }
+                const F pib = artificial_viscosity(vr, r2, h, eta2, alpha, c0, F(0.5) * (rhoa + rhob));
+                const F s = -mb * ((pa + pf[b]) / (rhoa * rhob) + pib) * fk;
+                ax += s * dx; ay += s * dy; az += s * dz;
+            });
+            acc_f[3 * a] = ax; acc_f[3 * a + 1] = ay; acc_f[3 * a + 2] = double(az) - p.gravity;
+            drho_f[a] = ar;
+        }
+        return {acc_d, drho_d, acc_f, drho_f};
+    }
+
 private:
     double b_eos_ = 0.0, eta2_ = 0.0;
     std::vector<double> acc_x_, acc_y_, acc_z_, arho_, visc_, press_;
