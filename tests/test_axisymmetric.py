@@ -124,4 +124,5 @@ def test_an_sph_instability_is_a_one_line_error(tmp_path, monkeypatch):
     r = CliRunner().invoke(cli, ["forced-heave", str(p), "--axisymmetric", "--inviscid", "--out", str(tmp_path / "o")])
     assert r.exit_code == 1, r.output
     assert "SPH instability at step 12" in r.output and "Traceback" not in r.output
+    assert "experimental" in r.output
     assert not list((tmp_path / "o").glob("*.h5"))
