@@ -5,37 +5,18 @@ the initial state (after 20 warm-up steps), so the figure is the solver's cost, 
 
     python benchmarks/bench_sph_throughput.py [--steps 100]
 
-Each run is a subprocess so OMP_NUM_THREADS takes effect.
+Each run is a subprocess (benchmarks/_time_steps.py) so OMP_NUM_THREADS takes effect.
 """
 import argparse
 import json
 import os
 import subprocess
 import sys
+from pathlib import Path
 
 from _common import ROOT, write
 
-CHILD = r"""
-import json, sys, time, dataclasses
-from wecpipe.simulate import load_sph_case, build_particles
-from wecpipe import sph
-case = load_sph_case(sys.argv[1])
-dp = float(sys.argv[2]); steps = int(sys.argv[3])
-st = dataclasses.replace(case.settings, dp=dp)
-case = dataclasses.replace(case, settings=st)
-ps = build_particles(case)
-sim = sph.make_simulation(st, ps)
-for _ in range(20):
-    sim.step()
-t0 = time.perf_counter()
-for _ in range(steps):
-    sim.step()
-wall = time.perf_counter() - t0
-import resource
-print(json.dumps({"particles": ps.n, "fluid": ps.count(0), "steps": steps, "wall_s": wall,
-                  "particle_steps_per_s": ps.n * steps / wall,
-                  "peak_rss_bytes": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024}))
-"""
+CHILD = str(Path(__file__).resolve().parent / "_time_steps.py")
 
 ap = argparse.ArgumentParser()
 ap.add_argument("--steps", type=int, default=40)
@@ -50,7 +31,7 @@ for geom, (case, dps) in runs.items():
         row = {"dp": dp}
         for threads in (1, 2):
             env = dict(os.environ, OMP_NUM_THREADS=str(threads))
-            r = subprocess.run([sys.executable, "-c", CHILD, str(case), str(dp), str(args.steps)], env=env,
+            r = subprocess.run([sys.executable, CHILD, str(case), str(args.steps), str(dp)], env=env,
                                check=True, capture_output=True, text=True)
             res = json.loads(r.stdout.strip().splitlines()[-1])
             row[f"threads{threads}"] = res

@@ -56,22 +56,7 @@ lo = [0.6635, 0.2985, 0.0]
 hi = [0.8245, 0.7015, 0.161]
 """
 
-OURS = r"""
-import json, sys, time
-from wecpipe.simulate import parse_sph_case, build_particles
-from wecpipe import sph
-case = parse_sph_case(sys.argv[1], "spheric.toml")
-steps = int(sys.argv[2])
-ps = build_particles(case)
-sim = sph.make_simulation(case.settings, ps)
-for _ in range(20):
-    sim.step()
-t0 = time.perf_counter()
-for _ in range(steps):
-    sim.step()
-wall = time.perf_counter() - t0
-print(json.dumps({"particles": ps.n, "fluid": ps.count(0), "steps": steps, "wall_s": wall}))
-"""
+OURS = str(Path(__file__).resolve().parent / "_time_steps.py")
 
 PYSPH_COUNT = r"""
 import json
@@ -112,8 +97,8 @@ def main():
             t_long = pysph_run(args.pysph_python, 10 + args.steps, args.dx, threads, wd)
             py_rate = args.steps * n_pysph / (t_long - t_short)
             env = dict(os.environ, OMP_NUM_THREADS=str(threads))
-            r = subprocess.run([sys.executable, "-c", OURS, SPHERIC.format(dp=args.dx), str(args.steps)], env=env,
-                               check=True, capture_output=True, text=True)
+            r = subprocess.run([sys.executable, OURS, "-", str(args.steps)], input=SPHERIC.format(dp=args.dx),
+                               env=env, check=True, capture_output=True, text=True)
             ours = json.loads(r.stdout.strip().splitlines()[-1])
             our_rate = ours["particles"] * ours["steps"] / ours["wall_s"]
             row = {"threads": threads, "pysph": {"particles": n_pysph, "fluid": counts.get("fluid"),
