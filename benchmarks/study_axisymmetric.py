@@ -5,7 +5,7 @@
     resolutions, h = sqrt(2) dp and 1.2 sqrt(2) dp.
 (b) J0 standing wave: period against omega^2 = g k tanh(k d) at three resolutions,
     beside the planar cos mode of the same code.
-(c) forced heave of cylinder2 (D/dp = 20, two periods), inviscid and alpha = 0.01:
+(c) forced heave of cylinder2 (D/dp = 20, three periods), inviscid and alpha = 0.01:
     whether it runs, and when it stops if not.
 
 Run alone (OpenMP threads spin): python benchmarks/study_axisymmetric.py [--quick]
@@ -67,13 +67,19 @@ def standing(quick):
 def forced_heave():
     case = load_case("cases/cylinder2.toml")
     rows = []
+    from wecpipe import hydro
+    import numpy as np
+    coeffs, _ = hydro.load_coefficients(case, None)
+    a33, b33, _fe = coeffs.at(np.array([2 * math.pi / case.forced_heave.period]))
     for alpha in (0.0, 0.01):
         fs = forced.setup(case, dim="axi", d_over_dp=20, alpha=alpha)
         t0 = time.perf_counter()
         try:
-            run = forced.run(fs, 2, snapshot=False)
-            fit, co = forced.analyse(run, case, 1)
-            status = f"ok: A33 = {co.added_mass:.3g} kg, B33 = {co.radiation_damping:.3g} N s/m"
+            run = forced.run(fs, 3, snapshot=False)
+            fit, co = forced.analyse(run, case, 2, radiation_damping=float(b33[0]) if alpha > 0 else None)
+            status = (f"ok: A33 = {co.added_mass:.3g} kg (BEM {float(a33[0]):.3g}), B33 = {co.radiation_damping:.3g} "
+                      f"N s/m (BEM {float(b33[0]):.3g})" + (f", Cd = {co.drag_coefficient:.3g} +- "
+                                                             f"{co.spread['drag_coefficient']:.2g}" if alpha > 0 else ""))
         except RuntimeError as exc:
             status = str(exc)
         wall = time.perf_counter() - t0

@@ -14,6 +14,7 @@ implementation.
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 import time as _time
 from dataclasses import dataclass
@@ -35,7 +36,7 @@ class Tank:
     particles: sph.ParticleSet
 
 
-COEFH = 1.2   # h = 1.2 sqrt(2) dp: with coefh = 1.0 (about 25 neighbours) the sloshing period is 5 % short at any dp
+COEFH = 1.2   # h = 1.2 sqrt(2) dp: with coefh = 1.0 (about 25 neighbours) the sloshing period is 3-5 % short at any dp
 
 
 def cylindrical_tank(radius, depth, dp, *, boundary="mdbc", coefsound=10.0, alpha=0.01, rho0=1000.0,
@@ -61,10 +62,15 @@ def cylindrical_tank(radius, depth, dp, *, boundary="mdbc", coefsound=10.0, alph
 
 
 def still_tank(radius=0.3, depth=0.3, dp=0.01, *, t_end=4.0, settle=2.0, boundary="mdbc", axisymmetric=True,
-               coefh=COEFH):
-    """Run the still tank to t_end; statistics are averaged over the samples after `settle` seconds."""
+               coefh=COEFH, relax=1.0):
+    """Run the still tank to t_end; statistics are averaged over the samples after `settle` seconds.
+
+    relax: seconds of start-up relaxation (velocities damped at 10/s) in which the lattice settles
+    into the discrete equilibrium (the ring form's hoop term balances the pair sum only to the
+    lattice's accuracy); the statistics start after it."""
     tank = cylindrical_tank(radius, depth, dp, boundary=boundary, axisymmetric=axisymmetric, coefh=coefh)
-    sim = sph.make_simulation(tank.settings, tank.particles)
+    st = dataclasses.replace(tank.settings, relax=(relax, 10.0)) if relax > 0 else tank.settings
+    sim = sph.make_simulation(st, tank.particles)
     g, rho0 = tank.settings.gravity, tank.settings.rho0
     scale = math.sqrt(g * depth)
     probes_r = np.array([0.5 * dp, 0.5 * radius, radius - 2.0 * dp])
@@ -90,6 +96,7 @@ def still_tank(radius=0.3, depth=0.3, dp=0.01, *, t_end=4.0, settle=2.0, boundar
     near = r < 2.0 * tank.settings.h
     p_bot = np.array(p_bot)
     return {"radius": radius, "depth": depth, "dp": dp, "boundary": boundary, "axisymmetric": axisymmetric,
+            "coefh": coefh, "relax": relax,
             "particles": tank.particles.n, "t_end": t_end, "settle": settle, "wall_time_s": wall, "steps": sim.steps,
             "probe_r": probes_r.tolist(),
             "bottom_pressure_ratio": p_bot.mean(axis=0).tolist(),          # time mean per probe

@@ -274,8 +274,12 @@ def run(fs: ForcedHeaveSetup, periods: int, *, progress=None, snapshot=True) -> 
     # damping over the outer band of the tank (a square band in 3D), rate 3 omega: a wave
     # crossing the zone (about one period) is attenuated by exp(-3 omega T / 3) ~ e^-6
     inner = fs.half_width - fs.damping_length
+    # axisymmetric: the ring form's lattice residual (SPEC section 5b) settles during a start-up
+    # relaxation over the first quarter period, while the ramped body has barely moved
+    period = 2 * math.pi / fs.omega
+    relax = (0.25 * period, 12.0 / period) if fs.axisymmetric else ()
     st = sph.SolverSettings(**{**fs.settings.__dict__, "damping_box": (0.0, 0.0, inner, inner, fs.damping_length),
-                               "damping_rate": 3.0 * fs.omega})
+                               "damping_rate": 3.0 * fs.omega, "relax": relax})
     sim = sph.make_simulation(st, fs.particles)
     t_end = periods * 2 * math.pi / fs.omega
     t, z, v = motion_table(fs.omega, fs.amplitude, t_end + 1.0)

@@ -408,12 +408,6 @@ private:
         for (std::int64_t a = 0; a < n; ++a) pm_[a] = mass[a] / (two_pi * std::max(std::fabs(x[a]), floor_r));
     }
 
-    // Weight of u/r against du/dr in the hoop term of [AX-1]: 0 at r = 0, 1 from r = 2h on
-    // (smoothstep), so 1/r never blows up near the axis (SPEC section 5b).
-    double axis_blend(double r) const {
-        double s = std::min(std::fabs(r) / (2.0 * p.h), 1.0);
-        return s * s * (3.0 - 2.0 * s);
-    }
 
     template <class T>
     void permute(std::vector<T>& v, std::vector<T>& tmp) {
@@ -480,14 +474,19 @@ private:
     // Body forces are accumulated as the exact opposite of what the fluid receives.
     //
     // Axisymmetric (SPEC section 5b): the same sums with area masses mu_b in place of m_b
-    // (mirror neighbours across the axis carry the same mu). [AX-1] adds the hoop term
-    // -rho_a u_a / r_a, blended within 2h of the axis towards -rho_a du/dr (its limit, u being
-    // odd in r) with du/dr = sum_b V_b (u_b - u_a) dW/dr / sum_b V_b (r_b - r_a) dW/dr.
-    // [AX-2]: the area form - sum_b mu_b (P_a + P_b)/(rho_a rho_b) grad_a W_ab everywhere
-    // (no hoop term, no force for uniform pressure). The ring form of the SPEC, whose hoop
-    // term P_a/(rho_a r_a) cancels sum_b mu_b (r_b/r_a) P_a/rho_a^2 grad W only to the lattice's
-    // accuracy, left a radial acceleration of about 1 % of P/(rho r) in a still tank (0.2-1.9
-    // m/s^2 at 0.3 m depth), so it is not used. Viscosity: mu_b Pi_ab, as in 2D.
+    // (mirror neighbours across the axis carry the same mu and r_b < 0). [AX-1]:
+    //   drho_a/dt = sum_b mu_b v_ab . grad_a W_ab - rho_a u_a / r_a + D_a,
+    // and [AX-2] in the ring form that is its energy partner (the pressure work of this
+    // continuity in the ring-mass energy sum_a m_a e(rho_a)):
+    //   dv_a/dt = - sum_b mu_b (P_a/rho_a^2 + (r_b/r_a) P_b/rho_b^2) grad_a W_ab + P_a/(rho_a r_a) e_r
+    //             - sum_b mu_b Pi_ab grad_a W_ab + g.
+    // m_a times the pair term is antisymmetric, so vertical momentum is conserved pair by pair
+    // and the body force is the exact reaction. The SPEC's variant ((r_b/r_a) on P_a) and the
+    // area form are not energy partners of this continuity: with them a disturbance grew in
+    // every run (still tank, standing wave, forced heave), fastest near the axis; with this form
+    // cylinder2's forced heave at D/dp = 20 runs through (issue 6 note). The hoop term cancels
+    // the pair sum for uniform pressure only to the lattice's accuracy (about 1 %), so runs
+    // start with a short relaxation (Params::relax_until).
     void interact(bool record_bodies) {
         const std::int64_t n = static_cast<std::int64_t>(size());
 #pragma omp parallel for schedule(static)
@@ -505,7 +504,7 @@ private:
             double* mybf = bf.data() + static_cast<std::size_t>(omp_get_thread_num()) * nb * 6;
 #pragma omp for schedule(dynamic, 64)
             for (std::int64_t a = 0; a < n; ++a) {
-                double ax = 0, ay = 0, az = 0, ar = 0, vmax = 0, dudr = 0, drdr = 0;
+                double ax = 0, ay = 0, az = 0, ar = 0, vmax = 0;
                 const bool fluid_a = kind[a] == FLUID;
                 const double rhoa = rho[a], pa = press_[a];
                 for_neighbours(a, !fluid_a, [&](std::int64_t b, double dx, double dy, double dz, double r2, double fk, double sx, double sy) {
@@ -524,13 +523,11 @@ private:
                     double mu = std::fabs(h * vr / (r2 + eta2));
                     if (mu > vmax) vmax = mu;
                     if (!fluid_a) return;
-                    if (axi) {
-                        dudr -= mb / rhob * ux * dx * fk;   // sum V_b (u_b - u_a) dW/dr
-                        drdr -= mb / rhob * dx * dx * fk;   // sum V_b (r_b - r_a) dW/dr (1 with full support)
-                    }
-                    // [SPH-2] with [SPH-3] ([AX-2] area form)
+                    // [SPH-2] with [SPH-3] ([AX-2]: the ring form, r_b signed for mirror images)
                     const double pib = artificial_viscosity(vr, r2, h, eta2, p.alpha, c0, 0.5 * (rhoa + rhob));
-                    const double s = -mb * ((pa + press_[b]) / (rhoa * rhob) + pib) * fk;
+                    const double pc = axi ? pa / (rhoa * rhoa) + (sx * x[b]) / x[a] * press_[b] / (rhob * rhob)
+                                          : (pa + press_[b]) / (rhoa * rhob);
+                    const double s = -mb * (pc + pib) * fk;
                     ax += s * dx; ay += s * dy; az += s * dz;
                     if (kind[b] == MOVING && record_bodies) {
                         // reaction on the body: -m_a times the acceleration a receives from b
@@ -546,11 +543,10 @@ private:
                     }
                 });
                 if (axi && fluid_a) {
-                    // [AX-1] hoop term; near the axis u/r -> du/dr
-                    const double ra = x[a];
-                    const double beta = axis_blend(ra);
-                    const double grad_u = drdr > 0.2 ? dudr / drdr : dudr;
-                    ar -= rhoa * (beta * vx[a] / ra + (1.0 - beta) * grad_u);
+                    // hoop terms of [AX-1] and [AX-2] (r_a >= 1e-3 dp: particles never sit on the axis)
+                    const double ra = std::max(x[a], 1e-3 * p.dp);
+                    ar -= rhoa * vx[a] / ra;
+                    ax += pa / (rhoa * ra);
                 }
                 acc_x_[a] = fluid_a ? ax : 0.0;
                 acc_y_[a] = fluid_a ? ay : 0.0;
