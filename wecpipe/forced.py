@@ -231,12 +231,10 @@ def setup(case: Case, *, dp=None, d_over_dp=None, dim=3, quarter=True, amplitude
     elif dim == 3:
         vol_exact = b.volume
         area_exact = b.waterplane_area
-        top_layer = solid[np.abs(solid[:, 2] + 0.5 * dp) < 0.25 * dp]
         area_lat = len(top_layer) * dp ** 2 * factor
     else:
         vol_exact = D * draft if b.shape == "cylinder" else 0.5 * math.pi * r ** 2
         area_exact = D
-        top_layer = solid[np.abs(solid[:, 2] + 0.5 * dp) < 0.25 * dp]
         area_lat = len(top_layer) * dp * factor
     return ForcedHeaveSetup(dim, dp, quarter, omega, a, lam, half, depth, ldamp, st, ps, factor, vol, vol_exact,
                             area_exact, area_lat,
