@@ -36,7 +36,7 @@ class Tank:
     particles: sph.ParticleSet
 
 
-COEFH = 1.2   # h = 1.2 sqrt(2) dp: with coefh = 1.0 (about 25 neighbours) the sloshing period is 3-5 % short at any dp
+COEFH = sph.AXI_COEFH
 
 
 def cylindrical_tank(radius, depth, dp, *, boundary="mdbc", coefsound=10.0, alpha=0.01, rho0=1000.0,
@@ -130,8 +130,7 @@ def standing_wave(radius=0.5, depth=0.25, dp=0.0125, *, amplitude_ratio=0.02, pe
     vel = ps.vel.copy()
     vel[fluid, 0] = -c * k * f1(k * r) * np.cosh(k * (z + depth))
     vel[fluid, 2] = c * k * f0(k * r) * np.sinh(k * (z + depth))
-    sim = sph.make_simulation(tank.settings, sph.ParticleSet(ps.pos, vel, ps.rho, ps.mass, ps.kind, ps.body,
-                                                            ps.nbodies, ps.ghost))
+    sim = sph.make_simulation(tank.settings, dataclasses.replace(ps, vel=vel))
     # modal velocity q(t): the fluid's velocity projected on the mode's (ring-mass weighted)
     def modal(s):
         a = s.arrays()

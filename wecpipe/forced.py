@@ -63,6 +63,11 @@ class ForcedHeaveSetup:
         return self.geometry == "axi"
 
     @property
+    def dim_label(self):
+        """The dim reported in keys and JSON: 2, 3 or "axi"."""
+        return "axi" if self.axisymmetric else self.dim
+
+    @property
     def three_dimensional_force(self) -> bool:
         """True when the force is that on the whole 3D body (3D and axisymmetric runs)."""
         return self.geometry != "2d"
@@ -107,7 +112,6 @@ def _surface_distance_and_ghost(pts, shape, dim, r, draft, top, shell):
     return d, ghost
 
 
-AXI_COEFH = 1.2   # h = 1.2 sqrt(2) dp in the meridian plane (see wecpipe.axiverify)
 
 
 def setup(case: Case, *, dp=None, d_over_dp=None, dim=3, quarter=True, amplitude=None, period=None,
@@ -132,7 +136,7 @@ def setup(case: Case, *, dp=None, d_over_dp=None, dim=3, quarter=True, amplitude
         dim = 2
     dim = int(dim)
     if coefh is None:
-        coefh = AXI_COEFH if axi else 1.0
+        coefh = sph.AXI_COEFH if axi else 1.0
     D, r, draft = b.diameter, b.radius, b.draft
     a = fh.amplitude if amplitude is None else amplitude
     T = fh.period if period is None else period

@@ -37,7 +37,7 @@ def _echo(msg, as_json):
 
 
 def _run_key(case, fs, alpha, periods):
-    payload = json.dumps({"case": case.hash, "dim": fs.geometry if fs.axisymmetric else fs.dim, "dp": fs.dp, "quarter": fs.quarter, "omega": fs.omega,
+    payload = json.dumps({"case": case.hash, "dim": fs.dim_label, "dp": fs.dp, "quarter": fs.quarter, "omega": fs.omega,
                           "a": fs.amplitude, "alpha": alpha, "periods": periods,
                           "boundary": fs.settings.boundary}, sort_keys=True)
     return hashlib.sha256(payload.encode()).hexdigest()[:16]
@@ -180,14 +180,14 @@ def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33
                                0.0, periods, n_analysis, None, out, tag + "_inviscid", as_json, a33_bem, b33_bem)
         fit, co = _analyse(case, fs, series, n_analysis, b33_for_cd)
         row = {"case": case.name, "amplitude": fs.amplitude, "period": 2 * math.pi / fs.omega, "dp": fs.dp,
-               "d_over_dp": d_dp, "dim": fs.geometry if fs.axisymmetric else fs.dim, "quarter": fs.quarter,
+               "d_over_dp": d_dp, "dim": fs.dim_label, "quarter": fs.quarter,
                "axisymmetric": fs.axisymmetric, "alpha": visc_alpha,
                "added_mass": co.added_mass, "radiation_damping": co.radiation_damping,
                "drag_coefficient": co.drag_coefficient, "b33_for_cd": b33_for_cd,
                "b33_source": b33_source if visc_alpha > 0 else None,
                "kc": 2 * math.pi * fs.amplitude / case.body.diameter, "spread": co.spread,
                "per_period": co.per_period, "particles": fs.counts["total"], "wall_time_s": series["wall_time"],
-               "steps": series["steps"], "particle_area_range": list(series.get("area_range", (1.0, 1.0))),
+               "steps": series["steps"], "particle_area_range": list(series["area_range"]),
                "body_volume": fs.body_volume, "body_volume_exact": fs.body_volume_exact,
                "bem_added_mass": a33_bem, "bem_radiation_damping": b33_bem,
                "published_cd": PUBLISHED_CD.get(case.name)}
@@ -227,7 +227,7 @@ def _write_run(case, fs, series, snap, co, fit, alpha, periods, n_analysis, row,
     key = _run_key(case, fs, alpha, periods)
     result = row or {"added_mass": co.added_mass, "radiation_damping": co.radiation_damping, "spread": co.spread}
     result = {**result, "run_key": key, "wall_time_s": series["wall_time"], "steps": series["steps"],
-              "b1": fit.b1, "a1": fit.a1, "particle_area_range": list(series.get("area_range", (1.0, 1.0)))}
+              "b1": fit.b1, "a1": fit.a1, "particle_area_range": list(series["area_range"])}
     path = out / f"{case.name}_fh_{tag}.h5"
     io.write_hdf5(path, case, result, series={k: series[k] for k in ("time", "force", "heave", "velocity")},
                   units={"time": "s", "force": "N", "heave": "m", "velocity": "m/s"},

@@ -27,6 +27,10 @@ FLUID, WALL, MOVING = 0, 1, 2
 DIFFUSION = {"none": 0, "molteni": 1, "fourtakas": 2}
 
 
+AXI_COEFH = 1.2   # axisymmetric runs: h = 1.2 sqrt(2) dp (with 1.0, about 25 neighbours, the J0 sloshing
+                  # period is 3-5 % short at any dp; see wecpipe.axiverify)
+
+
 def smoothing_length(dp, dim, coefh=1.0):
     """h = coefh sqrt(dim) dp (SPEC section 5)."""
     return coefh * math.sqrt(dim) * dp

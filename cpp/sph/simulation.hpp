@@ -141,7 +141,6 @@ public:
         is_bound_.resize(n);
         acc_x_.resize(n); acc_y_.resize(n); acc_z_.resize(n); arho_.resize(n); visc_.resize(n); press_.resize(n);
         sort();
-        refresh_pair_mass();
     }
 
     std::size_t size() const { return x.size(); }
@@ -160,7 +159,6 @@ public:
         time = t;
         steps = nsteps;
         sort();
-        refresh_pair_mass();
     }
 
     // mDBC ghost offsets, given in the original particle order (by id).
@@ -179,7 +177,6 @@ public:
         const bool mdbc = p.boundary == 1;
         // forces at t^n
         sort();
-        refresh_pair_mass();
         if (mdbc) boundary_pass();
         interact(false);
         double dt = time_step();
@@ -201,7 +198,6 @@ public:
         place_bodies(time + h2);
         // forces at t^{n+1/2}
         sort();
-        refresh_pair_mass();
         if (mdbc) boundary_pass();
         interact(true);
         record_body_forces(time + h2);
@@ -330,7 +326,7 @@ public:
         }
         return {lo, hi, out};
     }
-    void compute_rates() { sort(); refresh_pair_mass(); interact(false); }
+    void compute_rates() { sort(); interact(false); }
 
     // Precision study (issue 3): the fluid rates of [SPH-2]..[SPH-5] at the current state in
     // double (the solver's pass) and again with every pair term in float (positions kept in
@@ -339,7 +335,6 @@ public:
     // {acc_d (3n), drho_d (n), acc_f (3n), drho_f (n)}; boundary particles carry zeros.
     std::vector<std::vector<double>> precision_study() {
         sort();
-        refresh_pair_mass();
         if (p.boundary == 1) boundary_pass();
         interact(false);
         const std::int64_t n = static_cast<std::int64_t>(size());
@@ -394,18 +389,21 @@ private:
     std::vector<std::int64_t> lscratch_;
     std::vector<double> body_f_;   // per body: fx, fy, fz, mx, my, mz
     std::vector<int> is_bound_;
-    std::vector<double> pm_;       // the mass the pair sums use: m_b, or the area mass mu_b (axisymmetric)
+    std::vector<double> area_mass_;   // axisymmetric: mu_a = m_a / (2 pi r_a)
+    const double* pm_ = nullptr;      // the mass the pair sums use: `mass`, or area_mass_ (axisymmetric)
 
     // SPEC section 5b: area mass mu_a = m_a / (2 pi r_a) from the current radius (the mirror
-    // image of a particle carries the same mu); in 2D and 3D the particle mass itself.
+    // image of a particle carries the same mu); in 2D and 3D the particle mass itself (no copy).
+    // Called by sort() (which moves `mass`) and after positions change.
     void refresh_pair_mass() {
+        if (!p.axisymmetric) { pm_ = mass.data(); return; }
         const std::int64_t n = static_cast<std::int64_t>(size());
-        pm_.resize(n);
-        if (!p.axisymmetric) { std::copy(mass.begin(), mass.end(), pm_.begin()); return; }
+        area_mass_.resize(n);
         const double floor_r = 1e-3 * p.dp;   // a particle on the axis itself (never placed there)
         constexpr double two_pi = 6.283185307179586;
 #pragma omp parallel for schedule(static)
-        for (std::int64_t a = 0; a < n; ++a) pm_[a] = mass[a] / (two_pi * std::max(std::fabs(x[a]), floor_r));
+        for (std::int64_t a = 0; a < n; ++a) area_mass_[a] = mass[a] / (two_pi * std::max(std::fabs(x[a]), floor_r));
+        pm_ = area_mass_.data();
     }
 
 
@@ -429,6 +427,7 @@ private:
         permute(kind, iscratch_);
         permute(body, iscratch_);
         permute(id, lscratch_);
+        refresh_pair_mass();
     }
 
     template <class F>
