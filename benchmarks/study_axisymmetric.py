@@ -8,7 +8,7 @@
 (c) forced heave of cylinder2 (D/dp = 20, three periods), inviscid and alpha = 0.01:
     whether it runs, and when it stops if not.
 
-Run alone (OpenMP threads spin): python benchmarks/study_axisymmetric.py [--quick]
+Run alone (OpenMP threads spin): python benchmarks/study_axisymmetric.py [--quick] [--no-forced-heave]
 Writes benchmarks/study_axisymmetric.json.
 """
 from __future__ import annotations
@@ -92,9 +92,12 @@ def forced_heave():
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--quick", action="store_true", help="coarse resolutions only")
+    ap.add_argument("--no-forced-heave", action="store_true",
+                    help="skip (c); benchmarks/ladder_axisymmetric.py has the forced-heave ladder")
     args = ap.parse_args()
-    out = {"still_tank": still(args.quick), "standing_wave": standing(args.quick),
-           "forced_heave": forced_heave()}
+    out = {"still_tank": still(args.quick), "standing_wave": standing(args.quick)}
+    if not args.no_forced_heave:
+        out["forced_heave"] = forced_heave()
     write("study_axisymmetric", out)
 
 

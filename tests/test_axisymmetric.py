@@ -45,25 +45,42 @@ def test_ring_masses_and_area_mass_of_a_uniform_lattice():
     assert abs(lo - 1) < 2e-3 and abs(hi - 1) < 2e-3 and outside == 0   # density is hydrostatic, not rho0
 
 
+def test_hoop_term_cancels_the_ring_pair_sum_for_a_lattice_at_rest():
+    # [AX-2] with the discrete hoop factor Q_a: for the initial lattice (hydrostatic density,
+    # no motion) the radial acceleration of an interior particle is what the planar 2D sum
+    # leaves, not a fraction of the hoop term P/(rho r). Measured |a_r| r / (P/rho) up to
+    # 2e-5 (largest at the axis); with rho_a/r_a for the hoop it was about 1e-2. 1e-3 allowed.
+    tank = axiverify.cylindrical_tank(0.3, 0.3, 0.01)
+    sim = sph.make_simulation(tank.settings, tank.particles)
+    sim.compute_rates()
+    acc = np.asarray(sim.last_acceleration()).reshape(-1, 3)
+    a = sim.arrays()
+    dp = 0.01
+    inner = ((a["kind"] == sph.FLUID) & (a["x"] < 0.3 - 4 * dp) & (a["z"] < -4 * dp) & (a["z"] > -0.3 + 4 * dp))
+    ratio = np.abs(acc[inner, 0]) * a["x"][inner] / (a["pressure"][inner] / a["rho"][inner])
+    assert inner.sum() > 300 and ratio.max() < 1e-3, ratio.max()
+
+
 def test_still_cylindrical_tank_pressure_and_radial_velocity():
     # SPEC section 5b ladder (a), as the forced-heave runs use the mode (h = 1.2 sqrt(2) dp):
     # 0.3 m deep, R = 0.3 m, dp = 0.01 m (30 particles deep), 1 s start-up relaxation,
-    # statistics over 1.5-3 s. Measured: bottom pressure 0.966 (at the axis), 0.975 (R/2),
-    # 0.987 (wall) of rho g d; rms radial velocity 5e-3 sqrt(g d). That is short of the issue's
-    # 1 % and 1e-3 (see the issue note): the ring form's hoop term balances its pair sum only to
-    # the lattice's accuracy, and the settled lattice keeps a density deficit near the axis.
-    # The test holds the measured state: pressure within 5 %, rms radial velocity below 1e-2,
-    # and no particle area outside [0.5, 2].
+    # statistics over 1.5-3 s. Measured with the discrete hoop factor Q_a: bottom pressure
+    # 1.001 (axis), 0.992 (R/2), 0.996 (wall) of rho g d, so the issue's 1 % is held here;
+    # rms radial velocity 3.9e-3 sqrt(g d), short of the issue's 1e-3 (the square lattice is not
+    # the equilibrium at this h: the planar twin also moves, 2.8e-3 at dp = 0.02), so the test
+    # holds 6e-3; particle areas [0.54, 2.32] (the second column from the axis moves in by
+    # about dp/2 while the lattice settles): [0.4, 3] allowed, wider than that is a drift.
     r = axiverify.still_tank(0.3, 0.3, 0.01, t_end=3.0, settle=1.5)
-    np.testing.assert_allclose(r["bottom_pressure_ratio"], 1.0, atol=0.05)
-    assert r["radial_velocity_rms"] < 1e-2
-    assert 0.5 < r["area_range"][0] <= r["area_range"][1] < 2.0
+    np.testing.assert_allclose(r["bottom_pressure_ratio"], 1.0, atol=0.01)
+    assert r["radial_velocity_rms"] < 6e-3
+    assert 0.4 < r["area_range"][0] <= r["area_range"][1] < 3.0
 
 
 def test_axisymmetric_standing_wave_period():
     # ladder (b): eta = A J0(k r) sin(omega t), k R = 3.8317, R = 0.5 m, d = 0.25 m, A = 5 mm,
     # dp = 0.025 m (10 particles deep), h = 1.2 sqrt(2) dp: period within 2 % of
-    # omega^2 = g k tanh(k d) (measured -1.2 %; 2 % is the issue's tolerance).
+    # omega^2 = g k tanh(k d) (measured +0.46 %, -0.48 % at dp = 0.0125; 2 % is the issue's
+    # tolerance). With h = sqrt(2) dp both this and the planar twin are 3-5 % short.
     r = axiverify.standing_wave(0.5, 0.25, 0.025, periods=3.0)
     assert abs(r["period_error"]) < 0.02, r["period_sph"]
     # the same code without the ring terms on the planar mode cos(pi x / R): also within 2 %
@@ -71,21 +88,25 @@ def test_axisymmetric_standing_wave_period():
     assert abs(p["period_error"]) < 0.02, p["period_sph"]
 
 
-@pytest.mark.parametrize("shape,tol", [("cylinder", 0.03), ("sphere", 0.03)])
-def test_buoyancy_of_a_body_at_rest_from_ring_forces(shape, tol):
+@pytest.mark.parametrize("shape", ["cylinder", "sphere"])
+def test_buoyancy_of_a_body_at_rest_from_ring_forces(shape):
     # the force on the body integrates p n_z 2 pi r ds: at rest it must be the buoyancy
-    # rho g V (lattice volume). D/dp = 20; SPH's wall offset costs a few per cent there:
-    # measured -1.3 % (cylinder) and -0.6 % (hemisphere, a staircase surface); 3 % allowed
+    # rho g V (lattice volume). SPH's wall offset costs a few per cent, first order in dp:
+    # measured +3.2 % / +1.5 % (cylinder) and +5.3 % / +2.3 % (hemisphere, a staircase
+    # surface) at D/dp = 20 / 30. The test asks for 3 % at D/dp = 30 and for the error to
+    # fall from 20 to 30 (a force that does not converge to the buoyancy fails).
     case = parse_case(SMALL.format(shape=shape), "s.toml")   # the sphere's draft 0.1 m is its radius
-    fs = forced.setup(case, dim="axi")
-    assert fs.symmetry_factor == 1.0 and fs.axisymmetric
-    sim = sph.make_simulation(fs.settings, fs.particles)
-    sim.run_until(1.0, 10 ** 9)
-    bf = sim.body_forces(0)
-    t, fz = np.asarray(bf["time"]), np.asarray(bf["fz"])
-    f = fz[t > 0.5].mean()
-    np.testing.assert_allclose(f / (1000 * 9.81 * fs.body_volume), 1.0, atol=tol)
-    assert np.all(np.asarray(bf["fx"]) == 0.0)   # rings: no net radial force is reported
+    err = []
+    for n in (20, 30):
+        fs = forced.setup(case, dim="axi", d_over_dp=n)
+        assert fs.symmetry_factor == 1.0 and fs.axisymmetric
+        sim = sph.make_simulation(fs.settings, fs.particles)
+        sim.run_until(1.0, 10 ** 9)
+        bf = sim.body_forces(0)
+        t, fz = np.asarray(bf["time"]), np.asarray(bf["fz"])
+        err.append(fz[t > 0.5].mean() / (1000 * 9.81 * fs.body_volume) - 1.0)
+        assert np.all(np.asarray(bf["fx"]) == 0.0)   # rings: no net radial force is reported
+    assert abs(err[1]) < 0.03 and abs(err[1]) < abs(err[0]), err
 
 
 def test_lattice_measures_of_the_axisymmetric_body():

@@ -66,8 +66,8 @@ def still_tank(radius=0.3, depth=0.3, dp=0.01, *, t_end=4.0, settle=2.0, boundar
     """Run the still tank to t_end; statistics are averaged over the samples after `settle` seconds.
 
     relax: seconds of start-up relaxation (velocities damped at 10/s) in which the lattice settles
-    into the discrete equilibrium (the ring form's hoop term balances the pair sum only to the
-    lattice's accuracy); the statistics start after it."""
+    into the discrete equilibrium (at h = 1.2 sqrt(2) dp the square lattice is not one, in the
+    planar twin too); the statistics start after it."""
     tank = cylindrical_tank(radius, depth, dp, boundary=boundary, axisymmetric=axisymmetric, coefh=coefh)
     st = dataclasses.replace(tank.settings, relax=(relax, 10.0)) if relax > 0 else tank.settings
     sim = sph.make_simulation(st, tank.particles)

@@ -276,8 +276,9 @@ def run(fs: ForcedHeaveSetup, periods: int, *, progress=None, snapshot=True) -> 
     # damping over the outer band of the tank (a square band in 3D), rate 3 omega: a wave
     # crossing the zone (about one period) is attenuated by exp(-3 omega T / 3) ~ e^-6
     inner = fs.half_width - fs.damping_length
-    # axisymmetric: the ring form's lattice residual (SPEC section 5b) settles during a start-up
-    # relaxation over the first quarter period, while the ramped body has barely moved
+    # axisymmetric: the square lattice is not the discrete equilibrium at h = 1.2 sqrt(2) dp; it
+    # settles during a start-up relaxation over the first quarter period, while the ramped body
+    # has barely moved (SPEC section 5b)
     period = 2 * math.pi / fs.omega
     relax = (0.25 * period, 12.0 / period) if fs.axisymmetric else ()
     st = sph.SolverSettings(**{**fs.settings.__dict__, "damping_box": (0.0, 0.0, inner, inner, fs.damping_length),

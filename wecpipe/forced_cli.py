@@ -160,8 +160,8 @@ def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33
               f"{fs.body_volume:.4g} vs exact {fs.body_volume_exact:.4g} "
               f"({100 * (fs.body_volume / fs.body_volume_exact - 1):+.1f} %)", as_json)
         if fs.axisymmetric:
-            _echo("  warning: the axisymmetric mode is experimental (README, 'Axisymmetric mode'): inviscid runs "
-                  "are not stable and near-axis particle areas drift; check Cd against the 3D quarter tank",
+            _echo("  warning: the axisymmetric mode is experimental (README, 'Axisymmetric mode'): verified at "
+                  "D/dp <= 30 only, near-axis particle areas drift; check Cd against the 3D quarter tank",
                   as_json)
         tag = (f"axi_dodp{d_dp:.4g}" if fs.axisymmetric else f"{fs.dim}d_dodp{d_dp:.4g}_{'q' if fs.quarter else 'f'}")
         main_tag = tag + ("_inviscid" if visc_alpha == 0 else f"_alpha{visc_alpha:g}")

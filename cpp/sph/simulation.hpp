@@ -399,7 +399,11 @@ private:
         if (!p.axisymmetric) { pm_ = mass.data(); return; }
         const std::int64_t n = static_cast<std::int64_t>(size());
         area_mass_.resize(n);
-        const double floor_r = 1e-3 * p.dp;   // a particle on the axis itself (never placed there)
+        // radius floor dp/4: a ring of the innermost lattice column (r0 = dp/2) that a converging
+        // flow carries closer to the axis would hold an area above 2 dp^2 and dominate its
+        // neighbours' sums (cylinder2's viscous forced heave at D/dp = 20 stopped at t = 2.36 s
+        // with a particle at r = 0.06 dp; with the floor it runs through)
+        const double floor_r = 0.25 * p.dp;
         constexpr double two_pi = 6.283185307179586;
 #pragma omp parallel for schedule(static)
         for (std::int64_t a = 0; a < n; ++a) area_mass_[a] = mass[a] / (two_pi * std::max(std::fabs(x[a]), floor_r));
@@ -474,18 +478,21 @@ private:
     //
     // Axisymmetric (SPEC section 5b): the same sums with area masses mu_b in place of m_b
     // (mirror neighbours across the axis carry the same mu and r_b < 0). [AX-1]:
-    //   drho_a/dt = sum_b mu_b v_ab . grad_a W_ab - rho_a u_a / r_a + D_a,
-    // and [AX-2] in the ring form that is its energy partner (the pressure work of this
-    // continuity in the ring-mass energy sum_a m_a e(rho_a)):
-    //   dv_a/dt = - sum_b mu_b (P_a/rho_a^2 + (r_b/r_a) P_b/rho_b^2) grad_a W_ab + P_a/(rho_a r_a) e_r
-    //             - sum_b mu_b Pi_ab grad_a W_ab + g.
-    // m_a times the pair term is antisymmetric, so vertical momentum is conserved pair by pair
-    // and the body force is the exact reaction. The SPEC's variant ((r_b/r_a) on P_a) and the
-    // area form are not energy partners of this continuity: with them a disturbance grew in
-    // every run (still tank, standing wave, forced heave), fastest near the axis; with this form
-    // cylinder2's forced heave at D/dp = 20 runs through (issue 6 note). The hoop term cancels
-    // the pair sum for uniform pressure only to the lattice's accuracy (about 1 %), so runs
-    // start with a short relaxation (Params::relax_until).
+    //   drho_a/dt = sum_b mu_b v_ab . grad_a W_ab - Q_a u_a / r_a + D_a,
+    // and [AX-2] for fluid pairs in the ring form that is its energy partner (the pressure work
+    // of this continuity in the ring-mass energy sum_a m_a e(rho_a)):
+    //   dv_a/dt = - sum_b mu_b (P_a/rho_a^2 + (r_b/r_a) P_b/rho_b^2) grad_a W_ab + (P_a Q_a/(rho_a^2 r_a)) e_r
+    //             - sum_b mu_b Pi_ab grad_a W_ab + g,
+    // with the discrete hoop factor Q_a = sum_b mu_b (r_b - r_a) dW_ab/dr_a over the same fluid
+    // pairs (= rho_a on a full lattice). With Q_a in both hoop terms the pair sum and the hoop term
+    // cancel exactly for uniform pressure (what is left is the planar 2D zero-order term), where
+    // rho_a / r_a left a residual of about 1 % of P/(rho r), large near the axis; the two hoop
+    // terms stay energy partners. m_a times the ring pair term is antisymmetric: vertical
+    // momentum is conserved pair by pair. Fluid-boundary pairs use the area form
+    // - sum_b mu_b (P_a + P_b)/(rho_a rho_b) grad W: in the ring form a particle near the axis
+    // feels a boundary particle and its mirror image with weights +-r_b/r_a that cancel, and
+    // fluid crossed the body's bottom there (issue 6 note). The body force is the reaction of
+    // what the fluid receives, so it stays exact either way.
     void interact(bool record_bodies) {
         const std::int64_t n = static_cast<std::int64_t>(size());
 #pragma omp parallel for schedule(static)
@@ -503,7 +510,7 @@ private:
             double* mybf = bf.data() + static_cast<std::size_t>(omp_get_thread_num()) * nb * 6;
 #pragma omp for schedule(dynamic, 64)
             for (std::int64_t a = 0; a < n; ++a) {
-                double ax = 0, ay = 0, az = 0, ar = 0, vmax = 0;
+                double ax = 0, ay = 0, az = 0, ar = 0, vmax = 0, qa = 0;
                 const bool fluid_a = kind[a] == FLUID;
                 const double rhoa = rho[a], pa = press_[a];
                 for_neighbours(a, !fluid_a, [&](std::int64_t b, double dx, double dy, double dz, double r2, double fk, double sx, double sy) {
@@ -522,11 +529,14 @@ private:
                     double mu = std::fabs(h * vr / (r2 + eta2));
                     if (mu > vmax) vmax = mu;
                     if (!fluid_a) return;
-                    // [SPH-2] with [SPH-3] ([AX-2]: the ring form, r_b signed for mirror images)
                     const double pib = artificial_viscosity(vr, r2, h, eta2, p.alpha, c0, 0.5 * (rhoa + rhob));
-                    const double pc = axi ? pa / (rhoa * rhoa) + (sx * x[b]) / x[a] * press_[b] / (rhob * rhob)
-                                          : (pa + press_[b]) / (rhoa * rhob);
+                    // [SPH-2] with [SPH-3]; axisymmetric fluid pairs: the ring form of [AX-2] (r_b signed
+                    // for mirror images), fluid-boundary pairs: the area form
+                    const bool ring = axi && fluid_b;
+                    const double pc = ring ? pa / (rhoa * rhoa) + (sx * x[b]) / x[a] * press_[b] / (rhob * rhob)
+                                           : (pa + press_[b]) / (rhoa * rhob);
                     const double s = -mb * (pc + pib) * fk;
+                    if (ring) qa -= mb * dx * dx * fk;   // Q_a = sum_b mu_b (r_b - r_a) dW/dr_a over ring pairs
                     ax += s * dx; ay += s * dy; az += s * dz;
                     if (kind[b] == MOVING && record_bodies) {
                         // reaction on the body: -m_a times the acceleration a receives from b
@@ -544,8 +554,8 @@ private:
                 if (axi && fluid_a) {
                     // hoop terms of [AX-1] and [AX-2] (r_a >= 1e-3 dp: particles never sit on the axis)
                     const double ra = std::max(x[a], 1e-3 * p.dp);
-                    ar -= rhoa * vx[a] / ra;
-                    ax += pa / (rhoa * ra);
+                    ar -= qa * vx[a] / ra;
+                    ax += pa * qa / (rhoa * rhoa * ra);
                 }
                 acc_x_[a] = fluid_a ? ax : 0.0;
                 acc_y_[a] = fluid_a ? ay : 0.0;

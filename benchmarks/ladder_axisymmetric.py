@@ -1,0 +1,94 @@
+"""Issue 6 ladder (d): Cd of cylinder2 and cylinder1 from the axisymmetric forced heave at
+increasing D/dp, against SPEC section 1, with wall time and particle count per run, and the
+cost of D/dp = 50 extrapolated from the measured scaling.
+
+Each run is the viscous test of `wecpipe forced-heave CASE --axisymmetric` (alpha = 0.01, B33
+from BEM, the case's amplitude and period) for `--periods` periods, the last periods - 1
+analysed. Points already in the JSON are kept (the study resumes); the JSON is rewritten
+atomically after every point.
+
+Run alone (OpenMP threads spin):
+    python benchmarks/ladder_axisymmetric.py [--periods 3] [--points cylinder2:20,25,30 cylinder1:28]
+Writes benchmarks/ladder_axisymmetric.json.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import time
+
+import numpy as np
+from _common import HERE, ROOT, write
+
+from wecpipe import forced, hydro
+from wecpipe.cases import load_case
+
+# SPEC section 1: the paper's converged SPH Cd and the experimental / reference value
+REFERENCE = {"cylinder2": {"sph": 1.50, "experiment": 1.4}, "cylinder1": {"sph": 1.65, "experiment": 1.5}}
+
+
+def one(name, d_over_dp, periods):
+    case = load_case(ROOT / "cases" / f"{name}.toml")
+    coeffs, _ = hydro.load_coefficients(case, None)
+    omega = 2 * math.pi / case.forced_heave.period
+    a33, b33, _fe = coeffs.at(np.array([omega]))
+    fs = forced.setup(case, dim="axi", d_over_dp=d_over_dp, alpha=case.forced_heave.alpha)
+    row = {"case": name, "d_over_dp": d_over_dp, "dp": fs.dp, "particles": fs.counts["total"],
+           "fluid_particles": fs.counts["fluid"], "periods": periods, "amplitude": fs.amplitude,
+           "period": case.forced_heave.period, "a33_bem": float(a33[0]), "b33_bem": float(b33[0])}
+    t0 = time.perf_counter()
+    try:
+        run = forced.run(fs, periods, snapshot=False)
+        _fit, co = forced.analyse(run, case, periods - 1, radiation_damping=float(b33[0]))
+        row.update(status="ok", added_mass=co.added_mass, drag_coefficient=co.drag_coefficient,
+                   kc=2 * math.pi * fs.amplitude / case.body.diameter, spread=co.spread, steps=run.steps, particle_area_range=list(run.area_range))
+    except RuntimeError as exc:
+        row.update(status=str(exc))
+    row["wall_time_s"] = time.perf_counter() - t0
+    return row
+
+
+def extrapolate(rows, target=50):
+    """Wall time at D/dp = target from a power law fitted to the measured runs of one case."""
+    ok = [r for r in rows if r["status"] == "ok"]
+    if len(ok) < 2:
+        return None
+    x = np.log([r["d_over_dp"] for r in ok])
+    y = np.log([r["wall_time_s"] for r in ok])
+    slope, icpt = np.polyfit(x, y, 1)
+    return {"exponent": float(slope), "wall_time_s": float(math.exp(icpt + slope * math.log(target))),
+            "d_over_dp": target}
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--periods", type=int, default=3)
+    ap.add_argument("--points", nargs="+", default=["cylinder2:20,25,30", "cylinder1:28"],
+                    help="CASE:N1,N2,... (D/dp values)")
+    args = ap.parse_args()
+    path = HERE / "ladder_axisymmetric.json"
+    rows = json.loads(path.read_text())["runs"] if path.exists() else []
+    done = {(r["case"], r["d_over_dp"], r["periods"]) for r in rows}
+    for spec in args.points:
+        name, ns = spec.split(":")
+        for n in (float(v) for v in ns.split(",")):
+            if (name, n, args.periods) in done:
+                continue
+            r = one(name, n, args.periods)
+            rows.append(r)
+            msg = (f"A33 = {r['added_mass']:.3g} kg (BEM {r['a33_bem']:.3g}), Cd = {r['drag_coefficient']:.3g} "
+                   f"+- {r['spread']['drag_coefficient']:.2g} (paper SPH {REFERENCE[name]['sph']}), "
+                   f"areas {[round(v, 2) for v in r['particle_area_range']]}" if r["status"] == "ok" else r["status"])
+            print(f"{name} axi D/dp = {n:g} ({r['particles']} particles): {msg}; {r['wall_time_s']:.0f} s",
+                  flush=True)
+            summary = {c: extrapolate([q for q in rows if q["case"] == c]) for c in REFERENCE}
+            write("ladder_axisymmetric", {"reference": REFERENCE, "runs": rows, "cost_at_50": summary})
+    for c, e in {c: extrapolate([q for q in rows if q["case"] == c]) for c in REFERENCE}.items():
+        if e:
+            print(f"{c}: wall time ~ (D/dp)^{e['exponent']:.2f}; D/dp = 50 would take about "
+                  f"{e['wall_time_s'] / 3600:.1f} h here")
+
+
+if __name__ == "__main__":
+    main()
