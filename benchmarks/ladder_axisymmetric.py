@@ -61,6 +61,10 @@ def extrapolate(rows, target=50):
             "d_over_dp": target}
 
 
+def costs(rows):
+    return {c: extrapolate([q for q in rows if q["case"] == c]) for c in REFERENCE}
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--periods", type=int, default=3)
@@ -82,9 +86,8 @@ def main():
                    f"areas {[round(v, 2) for v in r['particle_area_range']]}" if r["status"] == "ok" else r["status"])
             print(f"{name} axi D/dp = {n:g} ({r['particles']} particles): {msg}; {r['wall_time_s']:.0f} s",
                   flush=True)
-            summary = {c: extrapolate([q for q in rows if q["case"] == c]) for c in REFERENCE}
-            write("ladder_axisymmetric", {"reference": REFERENCE, "runs": rows, "cost_at_50": summary})
-    for c, e in {c: extrapolate([q for q in rows if q["case"] == c]) for c in REFERENCE}.items():
+            write("ladder_axisymmetric", {"reference": REFERENCE, "runs": rows, "cost_at_50": costs(rows)})
+    for c, e in costs(rows).items():
         if e:
             print(f"{c}: wall time ~ (D/dp)^{e['exponent']:.2f}; D/dp = 50 would take about "
                   f"{e['wall_time_s'] / 3600:.1f} h here")
