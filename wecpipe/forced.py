@@ -112,8 +112,6 @@ def _surface_distance_and_ghost(pts, shape, dim, r, draft, top, shell):
     return d, ghost
 
 
-
-
 def setup(case: Case, *, dp=None, d_over_dp=None, dim=3, quarter=True, amplitude=None, period=None,
           alpha=None, boundary=None, coefh=None) -> ForcedHeaveSetup:
     """Particles and solver settings of the forced-heave test of `case`.

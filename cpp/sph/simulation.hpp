@@ -410,7 +410,6 @@ private:
         pm_ = area_mass_.data();
     }
 
-
     template <class T>
     void permute(std::vector<T>& v, std::vector<T>& tmp) {
         const auto& o = grid.order;
