@@ -16,4 +16,16 @@ pybind11_add_module(_core cpp/bindings.cpp)
 target_include_directories(_core PRIVATE cpp)
 target_link_libraries(_core PRIVATE Eigen3::Eigen OpenMP::OpenMP_CXX)
 target_compile_options(_core PRIVATE -O3 -Wall -Wextra -fno-math-errno)
+# The SPH pair loops gain about 20 % from the CPU's own instruction set (FMA, AVX): on by
+# default, since pip builds the core on the machine that runs it; turn it off
+# (-DWECPIPE_NATIVE=OFF, e.g. CMAKE_ARGS or scikit-build's cmake.define) for a wheel that
+# must run on other CPUs.
+option(WECPIPE_NATIVE "Tune the C++ core for this machine's CPU (-march=native)" ON)
+if(WECPIPE_NATIVE)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag("-march=native" WECPIPE_HAVE_MARCH_NATIVE)
+  if(WECPIPE_HAVE_MARCH_NATIVE)
+    target_compile_options(_core PRIVATE -march=native)
+  endif()
+endif()
 install(TARGETS _core DESTINATION wecpipe)

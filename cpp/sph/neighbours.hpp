@@ -19,6 +19,7 @@ struct Grid {
     double hi[3] = {0, 0, 0};
     int n[3] = {1, 1, 1};
     double cell[3] = {1, 1, 1};
+    double inv_cell[3] = {1, 1, 1};
     bool periodic[3] = {false, false, false};
     double length[3] = {0, 0, 0};     // periodic lengths
     int reach = 1;                    // cells scanned on each side (ceil(2h / cell))
@@ -43,12 +44,13 @@ struct Grid {
                 throw std::invalid_argument("grid: a periodic axis is too short for the kernel (length >= 3 x 2h needed)");
             cell[d] = length[d] / n[d];
         }
+        for (int d = 0; d < 3; ++d) inv_cell[d] = 1.0 / cell[d];
     }
 
     std::int64_t ncells() const { return static_cast<std::int64_t>(n[0]) * n[1] * n[2]; }
 
     int coord(double x, int d) const {
-        int c = static_cast<int>(std::floor((x - lo[d]) / cell[d]));
+        int c = static_cast<int>(std::floor((x - lo[d]) * inv_cell[d]));
         return std::min(std::max(c, 0), n[d] - 1);   // particles outside are clamped (checked elsewhere)
     }
 
@@ -81,43 +83,69 @@ struct Grid {
         return dx;
     }
 
-    // Calls f(b) for every particle b in the (2 reach + 1)^dim cells around cell (i, j, k)
-    // (after build, particles in sorted order); only fluid particles when fluid_only. The
-    // caller tests the distance.
+    // Calls f(b0, b1) for contiguous ranges of particles [b0, b1) (sorted order, after build)
+    // that hold every particle within `radius` (<= reach cells) of the point (px, py, pz):
+    // per row of cells along x, the rows (along y and z) whose band lies within the radius, and
+    // in each row only the cells that the circle (sphere) section of that row reaches. This
+    // keeps the candidates close to the support's area (volume) instead of the (2 reach + 1)^dim
+    // cells' (2D: about 17 h^2 against 25 h^2 with cells of h; 3D: about 55 h^3 against 125 h^3).
+    // Only fluid particles when fluid_only. The caller tests the distance.
     template <class F>
-    void for_each_candidate(int i, int j, int k, bool fluid_only, F&& f) const {
-        int ilo[3], ihi[3];
-        const int c[3] = {i, j, k};
+    void for_each_range(double px, double py, double pz, double radius, bool fluid_only, F&& f) const {
+        const double pt[3] = {px, py, pz};
+        int c[3], ilo[3], ihi[3];
         for (int d = 0; d < 3; ++d) {
+            c[d] = coord(pt[d], d);
             if (n[d] == 1) { ilo[d] = ihi[d] = 0; continue; }
             ilo[d] = c[d] - reach; ihi[d] = c[d] + reach;
             if (!periodic[d]) { ilo[d] = std::max(ilo[d], 0); ihi[d] = std::min(ihi[d], n[d] - 1); }
         }
+        const double r2 = radius * radius;
         for (int kk = ilo[2]; kk <= ihi[2]; ++kk) {
-            int kw = (kk + n[2]) % n[2];
+            const double gz = band_gap(pz, kk, 2);
+            const double rz = r2 - gz * gz;
+            if (rz <= 0.0) continue;
+            const int kw = (kk + n[2]) % n[2];
             for (int jj = ilo[1]; jj <= ihi[1]; ++jj) {
-                int jw = (jj + n[1]) % n[1];
-                // consecutive cells along x are contiguous in memory: walk the row as one range
-                // when it does not wrap
-                int i0 = ilo[0], i1 = ihi[0];
+                const double gy = n[1] == 1 ? 0.0 : band_gap(py, jj, 1);
+                const double rem = rz - gy * gy;
+                if (rem <= 0.0) continue;
+                const int jw = (jj + n[1]) % n[1];
+                const double ext = std::sqrt(rem);
+                int i0 = static_cast<int>(std::floor((px - ext - lo[0]) * inv_cell[0]));
+                int i1 = static_cast<int>(std::floor((px + ext - lo[0]) * inv_cell[0]));
+                if (!periodic[0]) {   // particles outside the domain sit in the edge cells
+                    i0 = std::min(std::max(i0, 0), n[0] - 1);
+                    i1 = std::min(std::max(i1, 0), n[0] - 1);
+                }
+                i0 = std::max(i0, ilo[0]);
+                i1 = std::min(i1, ihi[0]);
+                if (i0 > i1) continue;
                 if (i0 >= 0 && i1 < n[0]) {
-                    std::int64_t c0 = index(i0, jw, kw), c1 = index(i1, jw, kw);
+                    // consecutive cells along x are contiguous in memory
+                    const std::int64_t c0 = index(i0, jw, kw), c1 = index(i1, jw, kw);
                     if (fluid_only) {
-                        for (std::int64_t cc = c0; cc <= c1; ++cc)
-                            for (std::int64_t b = start[2 * cc]; b < start[2 * cc + 1]; ++b) f(b);
+                        for (std::int64_t cc = c0; cc <= c1; ++cc) f(start[2 * cc], start[2 * cc + 1]);
                     } else {
-                        for (std::int64_t b = start[2 * c0]; b < start[2 * c1 + 2]; ++b) f(b);
+                        f(start[2 * c0], start[2 * c1 + 2]);
                     }
                     continue;
                 }
-                for (int ii = i0; ii <= i1; ++ii) {
-                    int iw = (ii + n[0]) % n[0];
-                    std::int64_t cc = index(iw, jw, kw);
-                    std::int64_t e = fluid_only ? start[2 * cc + 1] : start[2 * cc + 2];
-                    for (std::int64_t b = start[2 * cc]; b < e; ++b) f(b);
+                for (int ii = i0; ii <= i1; ++ii) {   // a periodic row that wraps
+                    const std::int64_t cc = index((ii + n[0]) % n[0], jw, kw);
+                    f(start[2 * cc], fluid_only ? start[2 * cc + 1] : start[2 * cc + 2]);
                 }
             }
         }
+    }
+
+    // Distance along axis d from coordinate v to the band of (unwrapped) cell index i; the
+    // edge cells of a closed axis extend to infinity (they hold any particle beyond the domain).
+    double band_gap(double v, int i, int d) const {
+        const double b0 = lo[d] + i * cell[d], b1 = b0 + cell[d];
+        if (v < b0) return (!periodic[d] && i == 0) ? 0.0 : b0 - v;
+        if (v > b1) return (!periodic[d] && i == n[d] - 1) ? 0.0 : v - b1;
+        return 0.0;
     }
 };
 

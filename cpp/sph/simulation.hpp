@@ -381,7 +381,7 @@ public:
 
 private:
     double b_eos_ = 0.0, eta2_ = 0.0;
-    std::vector<double> acc_x_, acc_y_, acc_z_, arho_, visc_, press_;
+    std::vector<double> acc_x_, acc_y_, acc_z_, arho_, visc_, press_, inv_rho_, press_r2_;
     std::vector<double> rho_n_, vx_n_, vy_n_, vz_n_;
     std::vector<std::int64_t> cells_;
     std::vector<double> scratch_;
@@ -443,30 +443,129 @@ private:
     }
 
     // All particles b (and mirror images of b across the symmetry planes) within 2h of the
-    // point, excluding the direct pair with `self`. f(b, dx, dy, dz, r2, F, sx, sy) gets the
+    // point, excluding the direct pair with `self`. f(b, dx, dy, dz, r2, sx, sy) gets the
     // separation point - b (or point - image of b) and the signs sx, sy that the image
     // applies to b's x and y velocity (+1 for the direct pair).
     template <class F>
-    void for_point_neighbours(double xa, double ya, double za, std::int64_t self, bool fluid_only, F&& f) const {
-        auto scan = [&](double px, double py, int mx, int my) {
-            // candidates around the (mirrored) point; each candidate is mirrored back
-            grid.for_each_candidate(grid.coord(px, 0), grid.coord(py, 1), grid.coord(za, 2), fluid_only, [&](std::int64_t b) {
-                if (mx == 1 && my == 1 && b == self) return;
-                const double xb = mx == 1 ? x[b] : 2.0 * p.sym_x - x[b];
-                const double yb = my == 1 ? y[b] : 2.0 * p.sym_y - y[b];
-                double dx = grid.wrap(xa - xb, 0), dy = grid.wrap(ya - yb, 1), dz = grid.wrap(za - z[b], 2);
-                double r2 = dx * dx + dy * dy + dz * dz;
-                if (r2 >= kernel.support2) return;
-                f(b, dx, dy, dz, r2, kernel.f(std::sqrt(r2)), static_cast<double>(mx), static_cast<double>(my));
+    void for_point_pairs(double xa, double ya, double za, std::int64_t self, bool fluid_only, F&& f) const {
+        const double s2 = kernel.support2;
+        const bool wrap = grid.periodic[0] || grid.periodic[1] || grid.periodic[2];
+        const double* xs = x.data();
+        const double* ys = y.data();
+        const double* zs = z.data();
+        // candidates around the point (mx = my = 1) or its mirror image; each candidate b is
+        // mirrored back: x_b -> 2 sym_x - x_b when mx = -1, so xa - x_b' = (xa - 2 sym_x) + x_b
+        auto scan = [&](int mx, int my, std::int64_t skip) {
+            const double ox = mx == 1 ? xa : xa - 2.0 * p.sym_x, oy = my == 1 ? ya : ya - 2.0 * p.sym_y;
+            const double smx = mx, smy = my;
+            grid.for_each_range(mx == 1 ? xa : 2.0 * p.sym_x - xa, my == 1 ? ya : 2.0 * p.sym_y - ya, za, 2.0 * p.h,
+                                fluid_only, [&](std::int64_t b0, std::int64_t b1) {
+                for (std::int64_t b = b0; b < b1; ++b) {
+                    double dx = ox - smx * xs[b], dy = oy - smy * ys[b], dz = za - zs[b];
+                    if (wrap) { dx = grid.wrap(dx, 0); dy = grid.wrap(dy, 1); dz = grid.wrap(dz, 2); }
+                    const double r2 = dx * dx + dy * dy + dz * dz;
+                    if (r2 >= s2 || b == skip) continue;
+                    f(b, dx, dy, dz, r2, smx, smy);
+                }
             });
         };
-        scan(xa, ya, 1, 1);
+        scan(1, 1, self);
         const double reach = 2.0 * p.h;
         const bool near_x = p.sym_x_on && xa - p.sym_x < reach;
         const bool near_y = p.sym_y_on && p.dim == 3 && ya - p.sym_y < reach;
-        if (near_x) scan(2.0 * p.sym_x - xa, ya, -1, 1);
-        if (near_y) scan(xa, 2.0 * p.sym_y - ya, 1, -1);
-        if (near_x && near_y) scan(2.0 * p.sym_x - xa, 2.0 * p.sym_y - ya, -1, -1);
+        if (near_x) scan(-1, 1, -1);
+        if (near_y) scan(1, -1, -1);
+        if (near_x && near_y) scan(-1, -1, -1);
+    }
+
+    // The same pairs with the kernel factor F (grad_a W_ab = r_ab F): f(b, dx, dy, dz, r2, F, sx, sy).
+    template <class F>
+    void for_point_neighbours(double xa, double ya, double za, std::int64_t self, bool fluid_only, F&& f) const {
+        for_point_pairs(xa, ya, za, self, fluid_only,
+                        [&](std::int64_t b, double dx, double dy, double dz, double r2, double sx, double sy) {
+            f(b, dx, dy, dz, r2, kernel.f(std::sqrt(r2)), sx, sy);
+        });
+    }
+
+    // Neighbours of one particle gathered before the arithmetic (one list per thread): the
+    // branchy candidate scan stays apart from the pair loops, which run over contiguous lists,
+    // fluid and boundary neighbours apart. An entry is the index b with two flags, b seen
+    // through the x mirror (bit 62) and the y mirror (bit 61); the pair loops recompute the
+    // separation, which costs less than storing it. Aligned to a cache line: the threads'
+    // counters n must not share one (false sharing cost a third of the two-thread speed).
+    static constexpr std::int64_t MIRROR_X = std::int64_t(1) << 62, MIRROR_Y = std::int64_t(1) << 61,
+                                  INDEX_MASK = MIRROR_Y - 1;
+    struct alignas(64) PairList {
+        std::vector<std::int64_t> e;
+        std::size_t n = 0;
+        void clear() { n = 0; }
+        void reserve(std::int64_t more) {   // room for `more` entries after the n held
+            const std::size_t need = n + static_cast<std::size_t>(more);
+            if (need > e.size()) e.resize(std::max<std::size_t>(2 * need, 64));
+        }
+    };
+    // Separation a - b (or a - image of b) of a list entry and the image's velocity signs
+    // (a mirror across x = sym_x maps x_b to 2 sym_x - x_b and reverses v_x).
+    void pair_geometry(double xa, double ya, double za, std::int64_t entry, bool wrap, std::int64_t& b, double& dx,
+                       double& dy, double& dz, double& r2, double& sx, double& sy) const {
+        b = entry & INDEX_MASK;
+        sx = (entry & MIRROR_X) ? -1.0 : 1.0;
+        sy = (entry & MIRROR_Y) ? -1.0 : 1.0;
+        dx = xa - (1.0 - sx) * p.sym_x - sx * x[b];
+        dy = ya - (1.0 - sy) * p.sym_y - sy * y[b];
+        dz = za - z[b];
+        if (wrap) { dx = grid.wrap(dx, 0); dy = grid.wrap(dy, 1); dz = grid.wrap(dz, 2); }
+        r2 = dx * dx + dy * dy + dz * dz;
+    }
+    std::vector<PairList> fluid_pairs_, bound_pairs_;   // per thread
+
+    // The neighbours of particle a (the same pairs as for_point_pairs) into fl (fluid) and bl
+    // (boundary). Written out rather than through for_point_pairs' callback: with the values the
+    // loop needs in locals and the lists written through local pointers, the compiler keeps
+    // them in registers (through captured references it reloaded them for every candidate,
+    // since the list stores might alias them).
+    void gather_pairs(std::int64_t a, bool fluid_only, PairList& fl, PairList& bl) const {
+        gather_pairs_at(x[a], y[a], z[a], a, fluid_only, fl, bl);
+    }
+    // ... of any point (self: a particle to leave out, -1 for none)
+    void gather_pairs_at(double xa, double ya, double za, std::int64_t self, bool fluid_only, PairList& fl,
+                         PairList& bl) const {
+        const bool wrap = grid.periodic[0] || grid.periodic[1] || grid.periodic[2];
+        auto scan = [&](int mx, int my, std::int64_t skip) {
+            const double ox = mx == 1 ? xa : xa - 2.0 * p.sym_x, oy = my == 1 ? ya : ya - 2.0 * p.sym_y;
+            const std::int64_t flags = (mx < 0 ? MIRROR_X : 0) | (my < 0 ? MIRROR_Y : 0);
+            grid.for_each_range(mx == 1 ? xa : 2.0 * p.sym_x - xa, my == 1 ? ya : 2.0 * p.sym_y - ya, za, 2.0 * p.h,
+                                fluid_only, [&](std::int64_t b0, std::int64_t b1) {
+                fl.reserve(b1 - b0);
+                bl.reserve(b1 - b0);
+                const double s2 = kernel.support2, oxl = ox, oyl = oy, zal = za, smx = mx, smy = my;
+                const double* xs = x.data();
+                const double* ys = y.data();
+                const double* zs = z.data();
+                const int* ks = kind.data();
+                const std::int64_t skipl = skip, fl_l = flags;
+                std::int64_t* fo = fl.e.data() + fl.n;
+                std::int64_t* bo = bl.e.data() + bl.n;
+                std::size_t nf = 0, nbd = 0;
+                for (std::int64_t b = b0; b < b1; ++b) {
+                    double dx = oxl - smx * xs[b], dy = oyl - smy * ys[b], dz = zal - zs[b];
+                    if (wrap) { dx = grid.wrap(dx, 0); dy = grid.wrap(dy, 1); dz = grid.wrap(dz, 2); }
+                    const double r2 = dx * dx + dy * dy + dz * dz;
+                    if (r2 >= s2 || b == skipl) continue;
+                    if (ks[b] == FLUID) fo[nf++] = b | fl_l;
+                    else bo[nbd++] = b | fl_l;
+                }
+                fl.n += nf;
+                bl.n += nbd;
+            });
+        };
+        scan(1, 1, self);
+        const double reach = 2.0 * p.h;
+        const bool near_x = p.sym_x_on && xa - p.sym_x < reach;
+        const bool near_y = p.sym_y_on && p.dim == 3 && ya - p.sym_y < reach;
+        if (near_x) scan(-1, 1, -1);
+        if (near_y) scan(1, -1, -1);
+        if (near_x && near_y) scan(-1, -1, -1);
     }
 
     // The interaction pass: per particle a (gather form, no races), the momentum [SPH-2]
@@ -494,66 +593,150 @@ private:
     // what the fluid receives, so it stays exact either way.
     void interact(bool record_bodies) {
         const std::int64_t n = static_cast<std::int64_t>(size());
+        // per particle once, so the pair loops multiply instead of divide: P, 1/rho, P/rho^2
+        inv_rho_.resize(n); press_r2_.resize(n);
 #pragma omp parallel for schedule(static)
-        for (std::int64_t a = 0; a < n; ++a) press_[a] = pressure(rho[a], p.rho0, b_eos_);
+        for (std::int64_t a = 0; a < n; ++a) {
+            press_[a] = pressure(rho[a], p.rho0, b_eos_);
+            inv_rho_[a] = 1.0 / rho[a];
+            press_r2_[a] = press_[a] * inv_rho_[a] * inv_rho_[a];
+        }
         const double h = p.h, c0 = p.c0, eta2 = eta2_;
         const double dcoef = 2.0 * p.delta * h * c0;
         const bool fourtakas = p.diffusion == static_cast<int>(Diffusion::FOURTAKAS);
         const bool diffuse = p.diffusion != static_cast<int>(Diffusion::NONE) && p.delta > 0;
-        const bool axi = p.axisymmetric;
+        const bool axi = p.axisymmetric, mdbc = p.boundary == 1;
+        const bool wrap = grid.periodic[0] || grid.periodic[1] || grid.periodic[2];
         const int nb = static_cast<int>(bodies.size());
         const int nthreads = omp_get_max_threads();
         std::vector<double> bf(static_cast<std::size_t>(nthreads) * nb * 6, 0.0);
+        if (static_cast<int>(fluid_pairs_.size()) < nthreads) { fluid_pairs_.resize(nthreads); bound_pairs_.resize(nthreads); }
+        // kernel factor F(r) of [SPH-1] inline: -5 alpha_D (1 - q/2)^3 / h^2
+        const double inv_h = 1.0 / h, fk_c = -5.0 * kernel.alpha / (h * h);
+        const double alpha_v = p.alpha;
+        // Fourtakas hydrostatic density difference of [SPH-5] as x = (rho0 g / B) (z_a - z_b): see
+        // hydrostatic_density_difference, whose series and fallback this repeats without the division
+        const double hyd_c = p.rho0 * p.gravity / b_eos_, rho0 = p.rho0;
 #pragma omp parallel
         {
-            double* mybf = bf.data() + static_cast<std::size_t>(omp_get_thread_num()) * nb * 6;
+            const int tid = omp_get_thread_num();
+            double* mybf = bf.data() + static_cast<std::size_t>(tid) * nb * 6;
+            PairList& fl = fluid_pairs_[tid];
+            PairList& bl = bound_pairs_[tid];
 #pragma omp for schedule(dynamic, 64)
             for (std::int64_t a = 0; a < n; ++a) {
-                double ax = 0, ay = 0, az = 0, ar = 0, vmax = 0, qa = 0;
                 const bool fluid_a = kind[a] == FLUID;
-                const double rhoa = rho[a], pa = press_[a];
-                for_neighbours(a, !fluid_a, [&](std::int64_t b, double dx, double dy, double dz, double r2, double fk, double sx, double sy) {
-                    const bool fluid_b = kind[b] == FLUID;
-                    if (!fluid_a && !fluid_b) return;   // boundary-boundary pairs do not interact
-                    const double ux = vx[a] - sx * vx[b], uy = vy[a] - sy * vy[b], uz = vz[a] - vz[b];
+                if (!fluid_a && mdbc) {
+                    // mDBC: a boundary particle takes its density from its ghost node (boundary_pass),
+                    // not from continuity
+                    acc_x_[a] = acc_y_[a] = acc_z_[a] = arho_[a] = visc_[a] = 0.0;
+                    continue;
+                }
+                fl.clear(); bl.clear();
+                // boundary particles see fluid only (boundary-boundary pairs do not interact)
+                gather_pairs(a, !fluid_a, fl, bl);
+                double ax = 0, ay = 0, az = 0, ar = 0, vmax = 0, qa = 0;
+                const double xa = x[a], ya = y[a];
+                const double rhoa = rho[a], pa = press_[a], vxa = vx[a], vya = vy[a], vza = vz[a], za = z[a];
+                const double pa_r2 = press_r2_[a], inv_rhoa = inv_rho_[a], inv_xa = axi ? 1.0 / x[a] : 0.0;
+                if (!fluid_a) {
+                    // a DBC boundary particle: [SPH-4] from its fluid neighbours
+                    for (std::size_t k = 0; k < fl.n; ++k) {
+                        std::int64_t b;
+                        double dx, dy, dz, r2, sx, sy;
+                        pair_geometry(xa, ya, za, fl.e[k], wrap, b, dx, dy, dz, r2, sx, sy);
+                        const double t = 1.0 - 0.5 * std::sqrt(r2) * inv_h;
+                        const double fk = fk_c * t * t * t;
+                        const double vr = (vxa - sx * vx[b]) * dx + (vya - sy * vy[b]) * dy + (vza - vz[b]) * dz;
+                        ar += pm_[b] * vr * fk;
+                        vmax = std::max(vmax, std::fabs(h * vr / (r2 + eta2)));
+                    }
+                    acc_x_[a] = acc_y_[a] = acc_z_[a] = 0.0;
+                    arho_[a] = ar;
+                    visc_[a] = vmax;
+                    continue;
+                }
+                // fluid neighbours of fluid a: [SPH-4] ([AX-1]: its (r, z) divergence part) with
+                // [SPH-5], [SPH-2] with [SPH-3] (axisymmetric: the ring form of [AX-2], r_b signed for
+                // mirror images). Branch-free, so that it vectorises: the Fourtakas term takes its
+                // series here, and the rare pairs outside the series' range are put right below.
+                const double dif = diffuse ? dcoef : 0.0, hyd = fourtakas ? hyd_c : 0.0, axf = axi ? 1.0 : 0.0;
+                int nbig = 0;
+#pragma omp simd reduction(+ : ax, ay, az, ar, qa, nbig) reduction(max : vmax)
+                for (std::size_t k = 0; k < fl.n; ++k) {
+                    std::int64_t b;
+                    double dx, dy, dz, r2, sx, sy;
+                    pair_geometry(xa, ya, za, fl.e[k], wrap, b, dx, dy, dz, r2, sx, sy);
+                    const double t = 1.0 - 0.5 * std::sqrt(r2) * inv_h;
+                    const double fk = fk_c * t * t * t;
+                    const double ux = vxa - sx * vx[b], uy = vya - sy * vy[b], uz = vza - vz[b];
                     const double vr = ux * dx + uy * dy + uz * dz;
                     const double mb = pm_[b], rhob = rho[b];
-                    // [SPH-4] ([AX-1]: its (r, z) divergence part)
+                    const double inv_r2e = 1.0 / (r2 + eta2);
                     ar += mb * vr * fk;
-                    if (diffuse && fluid_a && fluid_b) {
-                        double drho = rhob - rhoa;
-                        if (fourtakas) drho -= hydrostatic_density_difference(z[a], z[b], p.rho0, p.gravity, b_eos_);
-                        ar += dcoef * diffusion_term(drho, r2, fk, eta2, mb, rhob);   // [SPH-5]
-                    }
-                    double mu = std::fabs(h * vr / (r2 + eta2));
-                    if (mu > vmax) vmax = mu;
-                    if (!fluid_a) return;
-                    const double pib = artificial_viscosity(vr, r2, h, eta2, p.alpha, c0, 0.5 * (rhoa + rhob));
-                    // [SPH-2] with [SPH-3]; axisymmetric fluid pairs: the ring form of [AX-2] (r_b signed
-                    // for mirror images), fluid-boundary pairs: the area form
-                    const bool ring = axi && fluid_b;
-                    const double pc = ring ? pa / (rhoa * rhoa) + (sx * x[b]) / x[a] * press_[b] / (rhob * rhob)
-                                           : (pa + press_[b]) / (rhoa * rhob);
+                    const double mu = h * vr * inv_r2e;   // [SPH-3]'s mu_ab
+                    vmax = std::max(vmax, std::fabs(mu));
+                    // [SPH-5], Fourtakas: rho^H_ab by its series in x = rho0 g z_ab / B
+                    const double xh = hyd * (za - z[b]);
+                    nbig += std::fabs(xh) > 0.05 ? 1 : 0;
+                    const double drho = rhob - rhoa - rho0 * xh * (1.0 / 7.0 + xh * (-3.0 / 49.0 + xh * (13.0 / 343.0)));
+                    ar += dif * drho * (-r2 * fk) * inv_r2e * (mb * inv_rho_[b]);   // diffusion_term, no divisions
+                    // [SPH-3]: Pi_ab = -alpha c0 mu_ab / rhobar for approaching pairs
+                    const double pib = vr < 0.0 ? -alpha_v * c0 * mu * 2.0 / (rhoa + rhob) : 0.0;
+                    const double pc = axi ? pa_r2 + (sx * x[b]) * inv_xa * press_r2_[b]
+                                          : (pa + press_[b]) * inv_rhoa * inv_rho_[b];
                     const double s = -mb * (pc + pib) * fk;
-                    if (ring) qa -= mb * dx * dx * fk;   // Q_a = sum_b mu_b (r_b - r_a) dW/dr_a over ring pairs
+                    qa -= axf * mb * dx * dx * fk;   // Q_a = sum_b mu_b (r_b - r_a) dW/dr_a over ring pairs
+                    ax += s * dx; ay += s * dy; az += s * dz;
+                }
+                if (nbig > 0) {
+                    // |x| > 0.05 (c0 far below 10 sqrt(g d), or h large): the exact rho^H_ab in place of the series
+                    for (std::size_t k = 0; k < fl.n; ++k) {
+                        std::int64_t b;
+                        double dx, dy, dz, r2, sx, sy;
+                        pair_geometry(xa, ya, za, fl.e[k], wrap, b, dx, dy, dz, r2, sx, sy);
+                        const double xh = hyd * (za - z[b]);
+                        if (!(std::fabs(xh) > 0.05)) continue;
+                        const double t = 1.0 - 0.5 * std::sqrt(r2) * inv_h, fk = fk_c * t * t * t;
+                        const double series = rho0 * xh * (1.0 / 7.0 + xh * (-3.0 / 49.0 + xh * (13.0 / 343.0)));
+                        const double exact = hydrostatic_density_difference(za, z[b], rho0, p.gravity, b_eos_);
+                        ar += dif * (series - exact) * (-r2 * fk) / (r2 + eta2) * (pm_[b] * inv_rho_[b]);
+                    }
+                }
+                // boundary neighbours of fluid a: continuity, and the area form of [SPH-2] with [SPH-3]
+                // (also in the axisymmetric mode); their reaction is the force on the body
+                for (std::size_t k = 0; k < bl.n; ++k) {
+                    std::int64_t b;
+                    double dx, dy, dz, r2, sx, sy;
+                    pair_geometry(xa, ya, za, bl.e[k], wrap, b, dx, dy, dz, r2, sx, sy);
+                    const double t = 1.0 - 0.5 * std::sqrt(r2) * inv_h;
+                    const double fk = fk_c * t * t * t;
+                    const double ux = vxa - sx * vx[b], uy = vya - sy * vy[b], uz = vza - vz[b];
+                    const double vr = ux * dx + uy * dy + uz * dz;
+                    const double mb = pm_[b], rhob = rho[b];
+                    ar += mb * vr * fk;
+                    const double mu = h * vr / (r2 + eta2);
+                    vmax = std::max(vmax, std::fabs(mu));
+                    const double pib = (vr < 0.0 && alpha_v != 0.0) ? -alpha_v * c0 * mu * 2.0 / (rhoa + rhob) : 0.0;
+                    const double s = -mb * ((pa + press_[b]) * inv_rhoa * inv_rho_[b] + pib) * fk;
                     ax += s * dx; ay += s * dy; az += s * dz;
                     if (kind[b] == MOVING && record_bodies) {
                         // reaction on the body: -m_a times the acceleration a receives from b
-                        const int k = body[b];
+                        const int kb = body[b];
                         double fx = -mass[a] * s * dx, fy = -mass[a] * s * dy, fz = -mass[a] * s * dz;
-                        double* o = mybf + 6 * k;
+                        double* o = mybf + 6 * kb;
                         o[0] += fx; o[1] += fy; o[2] += fz;
                         // moment about the moving reference point: for a translating body r_k - R(t) = r_k0 - R0
-                        const double rx = (sx > 0 ? x0[b] : 2.0 * p.sym_x - x0[b]) - bodies[k].ref[0],
-                                     ry = (sy > 0 ? y0[b] : 2.0 * p.sym_y - y0[b]) - bodies[k].ref[1],
-                                     rz = z0[b] - bodies[k].ref[2];
+                        const double rx = (sx > 0 ? x0[b] : 2.0 * p.sym_x - x0[b]) - bodies[kb].ref[0],
+                                     ry = (sy > 0 ? y0[b] : 2.0 * p.sym_y - y0[b]) - bodies[kb].ref[1],
+                                     rz = z0[b] - bodies[kb].ref[2];
                         o[3] += ry * fz - rz * fy; o[4] += rz * fx - rx * fz; o[5] += rx * fy - ry * fx;
                     }
-                });
+                }
                 if (axi && fluid_a) {
                     // hoop terms of [AX-1] and [AX-2] (r_a >= 1e-3 dp: particles never sit on the axis)
                     const double ra = std::max(x[a], 1e-3 * p.dp);
-                    ar -= qa * vx[a] / ra;
+                    ar -= qa * vxa / ra;
                     ax += pa * qa / (rhoa * rhoa * ra);
                 }
                 acc_x_[a] = fluid_a ? ax : 0.0;
@@ -584,42 +767,54 @@ private:
     void boundary_pass() {
         const std::int64_t n = static_cast<std::int64_t>(size());
         const int dim = p.dim;
-#pragma omp parallel for schedule(dynamic, 64)
-        for (std::int64_t a = 0; a < n; ++a) {
-            if (kind[a] == FLUID) continue;
-            if (gx[a] == 0.0 && gy[a] == 0.0 && gz[a] == 0.0) continue;   // no ghost: plain DBC
-            const double xg = x[a] + gx[a], yg = y[a] + gy[a], zg = z[a] + gz[a];
-            // 4x4 system in 3D (x, y, z); in 2D the y row/column is replaced by identity
-            double m[4][4] = {{0}}, rhs[4] = {0, 0, 0, 0};
-            double shep_num = 0, shep_den = 0;
-            int count = 0;
-            for_point_neighbours(xg, yg, zg, -1, true, [&](std::int64_t b, double dx, double dy, double dz, double r2,
-                                                          double, double, double) {
-                double r = std::sqrt(r2);
-                double w = kernel.w(r), fk = kernel.f(r);
-                double vb = pm_[b] / rho[b];
-                const double e[4] = {1.0, -dx, -dy, -dz};               // (1, x_b - x_g)
-                const double g[4] = {w, dx * fk, dy * fk, dz * fk};     // (W, grad_g W)
-                for (int i = 0; i < 4; ++i) {
-                    for (int j = 0; j < 4; ++j) m[i][j] += vb * g[i] * e[j];
-                    rhs[i] += pm_[b] * g[i];
+        const bool wrap = grid.periodic[0] || grid.periodic[1] || grid.periodic[2];
+        const double inv_h = 1.0 / p.h, fk_c = -5.0 * kernel.alpha / (p.h * p.h), w_c = kernel.alpha;
+        const int nthreads = omp_get_max_threads();
+        if (static_cast<int>(fluid_pairs_.size()) < nthreads) { fluid_pairs_.resize(nthreads); bound_pairs_.resize(nthreads); }
+#pragma omp parallel
+        {
+            PairList& fl = fluid_pairs_[omp_get_thread_num()];
+            PairList& unused = bound_pairs_[omp_get_thread_num()];
+#pragma omp for schedule(dynamic, 64)
+            for (std::int64_t a = 0; a < n; ++a) {
+                if (kind[a] == FLUID) continue;
+                if (gx[a] == 0.0 && gy[a] == 0.0 && gz[a] == 0.0) continue;   // no ghost: plain DBC
+                const double xg = x[a] + gx[a], yg = y[a] + gy[a], zg = z[a] + gz[a];
+                fl.clear(); unused.clear();
+                gather_pairs_at(xg, yg, zg, -1, true, fl, unused);
+                // 4x4 system in 3D (x, y, z); in 2D the y row/column is replaced by identity
+                double m[4][4] = {{0}}, rhs[4] = {0, 0, 0, 0};
+                double shep_num = 0, shep_den = 0;
+                for (std::size_t k = 0; k < fl.n; ++k) {
+                    std::int64_t b;
+                    double dx, dy, dz, r2, sx, sy;
+                    pair_geometry(xg, yg, zg, fl.e[k], wrap, b, dx, dy, dz, r2, sx, sy);
+                    // [SPH-1] W and F inline
+                    const double q = std::sqrt(r2) * inv_h, t = 1.0 - 0.5 * q, t3 = t * t * t;
+                    const double w = w_c * t3 * t * (2.0 * q + 1.0), fk = fk_c * t3;
+                    const double mb = pm_[b], vb = mb / rho[b];
+                    const double e[4] = {1.0, -dx, -dy, -dz};               // (1, x_b - x_g)
+                    const double g[4] = {w, dx * fk, dy * fk, dz * fk};     // (W, grad_g W)
+                    for (int i = 0; i < 4; ++i) {
+                        for (int j = 0; j < 4; ++j) m[i][j] += vb * g[i] * e[j];
+                        rhs[i] += mb * g[i];
+                    }
+                    shep_num += mb * w;
+                    shep_den += vb * w;
                 }
-                shep_num += pm_[b] * w;
-                shep_den += vb * w;
-                ++count;
-            });
-            double rho_g = p.rho0, grad[3] = {0, 0, 0};
-            if (count > 0 && shep_den > 0) {
-                if (dim == 2) { m[2][0] = m[2][1] = m[2][3] = 0; m[0][2] = m[1][2] = m[3][2] = 0; m[2][2] = 1; rhs[2] = 0; }
-                double sol[4];
-                if (solve4(m, rhs, sol)) {
-                    rho_g = sol[0]; grad[0] = sol[1]; grad[1] = dim == 2 ? 0.0 : sol[2]; grad[2] = sol[3];
-                } else {
-                    rho_g = shep_num / shep_den;
+                double rho_g = p.rho0, grad[3] = {0, 0, 0};
+                if (fl.n > 0 && shep_den > 0) {
+                    if (dim == 2) { m[2][0] = m[2][1] = m[2][3] = 0; m[0][2] = m[1][2] = m[3][2] = 0; m[2][2] = 1; rhs[2] = 0; }
+                    double sol[4];
+                    if (solve4(m, rhs, sol)) {
+                        rho_g = sol[0]; grad[0] = sol[1]; grad[1] = dim == 2 ? 0.0 : sol[2]; grad[2] = sol[3];
+                    } else {
+                        rho_g = shep_num / shep_den;
+                    }
                 }
+                double rk = rho_g - (gx[a] * grad[0] + gy[a] * grad[1] + gz[a] * grad[2]);   // r_k - r_g = -offset
+                rho[a] = std::max(rk, p.rho0);
             }
-            double rk = rho_g - (gx[a] * grad[0] + gy[a] * grad[1] + gz[a] * grad[2]);   // r_k - r_g = -offset
-            rho[a] = std::max(rk, p.rho0);
         }
     }
 
