@@ -1,5 +1,6 @@
 """Child process of the throughput benchmarks (a fresh process, so OMP_NUM_THREADS takes effect):
-builds an SPH case, takes 20 warm-up steps, times `steps` more and prints one JSON line.
+builds an SPH case, takes 20 warm-up steps, times `steps` more three times and prints one JSON
+line with the fastest.
 
     python benchmarks/_time_steps.py CASE.toml|- STEPS [DP]    (- : the case text on stdin)
 """
@@ -22,10 +23,14 @@ def main():
     sim = sph.make_simulation(case.settings, ps)
     for _ in range(20):
         sim.step()
-    t0 = time.perf_counter()
-    for _ in range(steps):
-        sim.step()
-    wall = time.perf_counter() - t0
+    # the fastest of three timings: this machine's cores are shared (KVM), and another guest's
+    # load only ever slows a timing down
+    wall = float("inf")
+    for _ in range(3):
+        t0 = time.perf_counter()
+        for _ in range(steps):
+            sim.step()
+        wall = min(wall, time.perf_counter() - t0)
     print(json.dumps({"particles": ps.n, "fluid": ps.count(sph.FLUID), "steps": steps, "wall_s": wall,
                       "particle_steps_per_s": ps.n * steps / wall,
                       "peak_rss_bytes": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024}))

@@ -1,7 +1,8 @@
 """Issue 3, point 5 (part): SPH throughput in particle-steps per second for the 3D dam
 break with obstacle (cases/dambreak3d.toml) and the 2D dam break at three sizes, with 1 and
 2 OpenMP threads, and the parallel efficiency. Each size runs a fixed number of steps from
-the initial state (after 20 warm-up steps), so the figure is the solver's cost, not the flow's.
+the initial state (after 20 warm-up steps), three times, the fastest kept (shared cores), so the
+figure is the solver's cost, not the flow's.
 
     python benchmarks/bench_sph_throughput.py [--steps 100]
 

@@ -28,21 +28,27 @@ from wecpipe.cases import load_case
 REFERENCE = {"cylinder2": {"sph": 1.50, "experiment": 1.4}, "cylinder1": {"sph": 1.65, "experiment": 1.5}}
 
 
-def one(name, d_over_dp, periods):
+def one(name, d_over_dp, periods, alpha=None):
+    """One axisymmetric forced-heave run of case `name`, the last periods - 1 analysed: alpha
+    (default: the case's) > 0 takes B33 from BEM for Cd; alpha = 0 is the inviscid run, whose
+    A33 and B33 are compared with BEM."""
     case = load_case(ROOT / "cases" / f"{name}.toml")
     coeffs, _ = hydro.load_coefficients(case, None)
     omega = 2 * math.pi / case.forced_heave.period
     a33, b33, _fe = coeffs.at(np.array([omega]))
-    fs = forced.setup(case, dim="axi", d_over_dp=d_over_dp, alpha=case.forced_heave.alpha)
-    row = {"case": name, "d_over_dp": d_over_dp, "dp": fs.dp, "particles": fs.counts["total"],
+    alpha = case.forced_heave.alpha if alpha is None else alpha
+    fs = forced.setup(case, dim="axi", d_over_dp=d_over_dp, alpha=alpha)
+    row = {"case": name, "d_over_dp": d_over_dp, "dp": fs.dp, "alpha": alpha, "particles": fs.counts["total"],
            "fluid_particles": fs.counts["fluid"], "periods": periods, "amplitude": fs.amplitude,
-           "period": case.forced_heave.period, "a33_bem": float(a33[0]), "b33_bem": float(b33[0])}
+           "period": case.forced_heave.period, "kc": fs.kc, "a33_bem": float(a33[0]), "b33_bem": float(b33[0])}
     t0 = time.perf_counter()
     try:
         run = forced.run(fs, periods, snapshot=False)
-        _fit, co = forced.analyse(run, case, periods - 1, radiation_damping=float(b33[0]))
-        row.update(status="ok", added_mass=co.added_mass, drag_coefficient=co.drag_coefficient,
-                   kc=2 * math.pi * fs.amplitude / case.body.diameter, spread=co.spread, steps=run.steps, particle_area_range=list(run.area_range))
+        _fit, co = forced.analyse(run, case, periods - 1, radiation_damping=float(b33[0]) if alpha > 0 else None)
+        row.update(status="ok", added_mass=co.added_mass, radiation_damping=co.radiation_damping,
+                   spread=co.spread, steps=run.steps, particle_area_range=list(run.area_range))
+        if alpha > 0:
+            row["drag_coefficient"] = co.drag_coefficient
     except RuntimeError as exc:
         row.update(status=str(exc))
     row["wall_time_s"] = time.perf_counter() - t0

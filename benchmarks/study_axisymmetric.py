@@ -14,13 +14,11 @@ Writes benchmarks/study_axisymmetric.json.
 from __future__ import annotations
 
 import argparse
-import math
-import time
 
 from _common import write
+from ladder_axisymmetric import one
 
-from wecpipe import axiverify, forced
-from wecpipe.cases import load_case
+from wecpipe import axiverify
 
 
 def still(quick):
@@ -65,27 +63,20 @@ def standing(quick):
 
 
 def forced_heave():
-    case = load_case("cases/cylinder2.toml")
+    """(c) on cylinder2 at D/dp = 20: the inviscid run's A33 and B33 against BEM, and the viscous
+    run's Cd (the ladder's runs, benchmarks/ladder_axisymmetric.py, at one resolution)."""
     rows = []
-    from wecpipe import hydro
-    import numpy as np
-    coeffs, _ = hydro.load_coefficients(case, None)
-    a33, b33, _fe = coeffs.at(np.array([2 * math.pi / case.forced_heave.period]))
     for alpha in (0.0, 0.01):
-        fs = forced.setup(case, dim="axi", d_over_dp=20, alpha=alpha)
-        t0 = time.perf_counter()
-        try:
-            run = forced.run(fs, 3, snapshot=False)
-            fit, co = forced.analyse(run, case, 2, radiation_damping=float(b33[0]) if alpha > 0 else None)
-            status = (f"ok: A33 = {co.added_mass:.3g} kg (BEM {float(a33[0]):.3g}), B33 = {co.radiation_damping:.3g} "
-                      f"N s/m (BEM {float(b33[0]):.3g})" + (f", Cd = {co.drag_coefficient:.3g} +- "
-                                                             f"{co.spread['drag_coefficient']:.2g}" if alpha > 0 else ""))
-        except RuntimeError as exc:
-            status = str(exc)
-        wall = time.perf_counter() - t0
-        rows.append({"case": "cylinder2", "d_over_dp": 20, "alpha": alpha, "particles": fs.counts["total"],
-                     "status": status, "wall_time_s": wall})
-        print(f"(c) cylinder2 axi D/dp = 20, alpha = {alpha}: {status} ({wall:.0f} s)", flush=True)
+        r = one("cylinder2", 20, 3, alpha=alpha)
+        if r["status"] == "ok":
+            status = (f"ok: A33 = {r['added_mass']:.3g} kg (BEM {r['a33_bem']:.3g}), B33 = {r['radiation_damping']:.3g} "
+                      f"N s/m (BEM {r['b33_bem']:.3g})" + (f", Cd = {r['drag_coefficient']:.3g} +- "
+                                                           f"{r['spread']['drag_coefficient']:.2g}" if alpha > 0 else ""))
+        else:
+            status = r["status"]
+        rows.append({"case": "cylinder2", "d_over_dp": 20, "alpha": alpha, "particles": r["particles"],
+                     "status": status, "wall_time_s": r["wall_time_s"]})
+        print(f"(c) cylinder2 axi D/dp = 20, alpha = {alpha}: {status} ({r['wall_time_s']:.0f} s)", flush=True)
     return rows
 
 

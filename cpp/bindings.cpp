@@ -137,6 +137,7 @@ PYBIND11_MODULE(_core, m) {
         .def_readonly("steps", &Simulation::steps)
         .def_readonly("dt_last", &Simulation::dt_last)
         .def_readonly("dt_warnings", &Simulation::dt_warnings)
+        .def_readonly("list_reuses", &Simulation::list_reuses)
         .def_property_readonly("eos_b", &Simulation::eos_b)
         .def_property_readonly("size", &Simulation::size)
         .def("arrays", [](const Simulation& s) {

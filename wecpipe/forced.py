@@ -57,6 +57,12 @@ class ForcedHeaveSetup:
     waterplane_lattice: float
     counts: dict = field(default_factory=dict)
     geometry: str = "3d"
+    diameter: float = math.nan     # body diameter D [m] (2D: section width)
+
+    @property
+    def kc(self) -> float:
+        """Keulegan-Carpenter number of the forced motion, KC = 2 pi a / D (SPEC section 6)."""
+        return 2 * math.pi * self.amplitude / self.diameter
 
     @property
     def axisymmetric(self) -> bool:
@@ -241,7 +247,7 @@ def setup(case: Case, *, dp=None, d_over_dp=None, dim=3, quarter=True, amplitude
     return ForcedHeaveSetup(dim, dp, quarter, omega, a, lam, half, depth, ldamp, st, ps, factor, vol, vol_exact,
                             area_exact, area_lat,
                             {"fluid": ps.count(sph.FLUID), "wall": ps.count(sph.WALL), "body": ps.count(sph.MOVING),
-                             "total": ps.n}, geometry)
+                             "total": ps.n}, geometry, D)
 
 
 def motion_table(omega, amplitude, t_end, samples_per_period=2000):

@@ -185,7 +185,7 @@ def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33
                "added_mass": co.added_mass, "radiation_damping": co.radiation_damping,
                "drag_coefficient": co.drag_coefficient, "b33_for_cd": b33_for_cd,
                "b33_source": b33_source if visc_alpha > 0 else None,
-               "kc": 2 * math.pi * fs.amplitude / case.body.diameter, "spread": co.spread,
+               "kc": fs.kc, "spread": co.spread,
                "per_period": co.per_period, "particles": fs.counts["total"], "wall_time_s": series["wall_time"],
                "steps": series["steps"], "particle_area_range": list(series["area_range"]),
                "body_volume": fs.body_volume, "body_volume_exact": fs.body_volume_exact,

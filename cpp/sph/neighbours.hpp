@@ -22,7 +22,7 @@ struct Grid {
     double inv_cell[3] = {1, 1, 1};
     bool periodic[3] = {false, false, false};
     double length[3] = {0, 0, 0};     // periodic lengths
-    int reach = 1;                    // cells scanned on each side (ceil(2h / cell))
+    int reach = 1;                    // cells scanned at most on each side (searches cut rows to their radius)
     // Particles are sorted by (cell, boundary flag): cell c holds fluid in
     // [start[2c], start[2c+1]) and boundary particles in [start[2c+1], start[2c+2]),
     // so a boundary particle, which only interacts with fluid, skips other boundaries.
@@ -40,7 +40,9 @@ struct Grid {
             if (!used) { n[d] = 1; cell[d] = std::max(length[d], 1.0); continue; }
             if (!(length[d] > 0)) throw std::invalid_argument("grid: domain has zero extent");
             n[d] = std::max(1, static_cast<int>(std::floor(length[d] / min_cell)));
-            if (periodic[d] && n[d] < 2 * reach + 1)
+            // a periodic axis needs five cells (the kernel's 2h each side of a cell); with fewer
+            // than 2 reach + 1 a scan takes each cell once (for_each_range)
+            if (periodic[d] && n[d] < 5)
                 throw std::invalid_argument("grid: a periodic axis is too short for the kernel (length >= 3 x 2h needed)");
             cell[d] = length[d] / n[d];
         }
@@ -99,6 +101,7 @@ struct Grid {
             if (n[d] == 1) { ilo[d] = ihi[d] = 0; continue; }
             ilo[d] = c[d] - reach; ihi[d] = c[d] + reach;
             if (!periodic[d]) { ilo[d] = std::max(ilo[d], 0); ihi[d] = std::min(ihi[d], n[d] - 1); }
+            else if (ihi[d] - ilo[d] + 1 > n[d]) { ilo[d] = c[d] - (n[d] - 1) / 2; ihi[d] = ilo[d] + n[d] - 1; }
         }
         const double r2 = radius * radius;
         for (int kk = ilo[2]; kk <= ihi[2]; ++kk) {

@@ -136,8 +136,9 @@ public:
         kernel = Kernel(p.h, p.dim);
         b_eos_ = p.c0 * p.c0 * p.rho0 / 7.0;
         eta2_ = 0.01 * p.h * p.h;
-        // cells of h, scanned two each side: (5h)^dim of candidates instead of (6h)^dim
-        grid.setup(p.lo, p.hi, p.h, p.periodic, p.dim, 2);
+        // cells of h, up to three each side: rows are cut to the search radius (neighbours.hpp),
+        // which may exceed 2h by the grid's staleness (grid_margin) and the list skin
+        grid.setup(p.lo, p.hi, p.h, p.periodic, p.dim, 3);
         is_bound_.resize(n);
         acc_x_.resize(n); acc_y_.resize(n); acc_z_.resize(n); arho_.resize(n); visc_.resize(n); press_.resize(n);
         sort();
@@ -196,10 +197,13 @@ public:
             }
         }
         place_bodies(time + h2);
-        // forces at t^{n+1/2}
-        sort();
+        // forces at t^{n+1/2}: the neighbour lists of t^n hold every pair within 2h + skin, so
+        // they serve again while the predictor's drift moved no pair closer by more than the skin
+        const bool reuse = lists_stored_ && 2.0 * grid_margin() <= list_skin();
+        if (reuse) { refresh_pair_mass(); ++list_reuses; }
+        else sort();
         if (mdbc) boundary_pass();
-        interact(true);
+        interact(true, reuse);
         record_body_forces(time + h2);
         // corrector
 #pragma omp parallel for schedule(static)
@@ -327,6 +331,7 @@ public:
         return {lo, hi, out};
     }
     void compute_rates() { sort(); interact(false); }
+    std::int64_t list_reuses = 0;   // corrector stages that reused the predictor's neighbour lists
 
     // Precision study (issue 3): the fluid rates of [SPH-2]..[SPH-5] at the current state in
     // double (the solver's pass) and again with every pair term in float (positions kept in
@@ -390,6 +395,14 @@ private:
     std::vector<double> body_f_;   // per body: fx, fy, fz, mx, my, mz
     std::vector<int> is_bound_;
     std::vector<double> area_mass_;   // axisymmetric: mu_a = m_a / (2 pi r_a)
+    std::vector<double> sort_x_, sort_y_, sort_z_;   // positions when the grid was built
+    // neighbour lists stored by the last interaction that gathered them, for the next stage:
+    // per thread the entries, per particle the thread, offset and fluid / boundary counts
+    std::vector<std::vector<std::int64_t>> stored_;
+    std::vector<int> list_tid_;
+    std::vector<std::int64_t> list_off_;
+    std::vector<std::int32_t> list_nf_, list_nb_;
+    bool lists_stored_ = false;
     const double* pm_ = nullptr;      // the mass the pair sums use: `mass`, or area_mass_ (axisymmetric)
 
     // SPEC section 5b: area mass mu_a = m_a / (2 pi r_a) from the current radius (the mirror
@@ -430,8 +443,27 @@ private:
         permute(kind, iscratch_);
         permute(body, iscratch_);
         permute(id, lscratch_);
+        sort_x_ = x; sort_y_ = y; sort_z_ = z;
+        lists_stored_ = false;   // the stored lists' indices belong to the old order
         refresh_pair_mass();
     }
+
+    // Largest displacement of any particle since the grid was built (sort): a search of radius
+    // 2h + grid_margin() on that grid finds every pair within 2h now.
+    double grid_margin() const {
+        const std::int64_t n = static_cast<std::int64_t>(size());
+        double m2 = 0.0;
+#pragma omp parallel for reduction(max : m2) schedule(static)
+        for (std::int64_t a = 0; a < n; ++a) {
+            const double dx = x[a] - sort_x_[a], dy = y[a] - sort_y_[a], dz = z[a] - sort_z_[a];
+            m2 = std::max(m2, dx * dx + dy * dy + dz * dz);
+        }
+        return std::sqrt(m2);
+    }
+    // Skin of the stored neighbour lists (2D and axisymmetric only; see interact).
+    // A half step drifts a particle by at most dt/2 |v| <= 0.01 h ([SPH-7]: dt <= 0.2 h / (10 |v|)),
+    // so 0.05 h leaves a margin of more than two; step() checks it anyway.
+    double list_skin() const { return 0.05 * p.h; }
 
     template <class F>
     void for_neighbours(std::int64_t a, F&& f) const { for_neighbours(a, false, f); }
@@ -449,6 +481,7 @@ private:
     template <class F>
     void for_point_pairs(double xa, double ya, double za, std::int64_t self, bool fluid_only, F&& f) const {
         const double s2 = kernel.support2;
+        const double radius = 2.0 * p.h + grid_margin();   // the grid may be a stage old
         const bool wrap = grid.periodic[0] || grid.periodic[1] || grid.periodic[2];
         const double* xs = x.data();
         const double* ys = y.data();
@@ -458,7 +491,7 @@ private:
         auto scan = [&](int mx, int my, std::int64_t skip) {
             const double ox = mx == 1 ? xa : xa - 2.0 * p.sym_x, oy = my == 1 ? ya : ya - 2.0 * p.sym_y;
             const double smx = mx, smy = my;
-            grid.for_each_range(mx == 1 ? xa : 2.0 * p.sym_x - xa, my == 1 ? ya : 2.0 * p.sym_y - ya, za, 2.0 * p.h,
+            grid.for_each_range(mx == 1 ? xa : 2.0 * p.sym_x - xa, my == 1 ? ya : 2.0 * p.sym_y - ya, za, radius,
                                 fluid_only, [&](std::int64_t b0, std::int64_t b1) {
                 for (std::int64_t b = b0; b < b1; ++b) {
                     double dx = ox - smx * xs[b], dy = oy - smy * ys[b], dz = za - zs[b];
@@ -470,9 +503,8 @@ private:
             });
         };
         scan(1, 1, self);
-        const double reach = 2.0 * p.h;
-        const bool near_x = p.sym_x_on && xa - p.sym_x < reach;
-        const bool near_y = p.sym_y_on && p.dim == 3 && ya - p.sym_y < reach;
+        const bool near_x = p.sym_x_on && xa - p.sym_x < radius;
+        const bool near_y = p.sym_y_on && p.dim == 3 && ya - p.sym_y < radius;
         if (near_x) scan(-1, 1, -1);
         if (near_y) scan(1, -1, -1);
         if (near_x && near_y) scan(-1, -1, -1);
@@ -524,21 +556,24 @@ private:
     // loop needs in locals and the lists written through local pointers, the compiler keeps
     // them in registers (through captured references it reloaded them for every candidate,
     // since the list stores might alias them).
-    void gather_pairs(std::int64_t a, bool fluid_only, PairList& fl, PairList& bl) const {
-        gather_pairs_at(x[a], y[a], z[a], a, fluid_only, fl, bl);
+    // Pairs within `cut` (2h, or 2h + skin for lists kept for the next stage), searched on a grid
+    // that is `margin` stale.
+    void gather_pairs(std::int64_t a, bool fluid_only, double cut, double margin, PairList& fl, PairList& bl) const {
+        gather_pairs_at(x[a], y[a], z[a], a, fluid_only, cut, margin, fl, bl);
     }
     // ... of any point (self: a particle to leave out, -1 for none)
-    void gather_pairs_at(double xa, double ya, double za, std::int64_t self, bool fluid_only, PairList& fl,
-                         PairList& bl) const {
+    void gather_pairs_at(double xa, double ya, double za, std::int64_t self, bool fluid_only, double cut,
+                         double margin, PairList& fl, PairList& bl) const {
+        const double radius = cut + margin, cut2 = cut * cut;
         const bool wrap = grid.periodic[0] || grid.periodic[1] || grid.periodic[2];
         auto scan = [&](int mx, int my, std::int64_t skip) {
             const double ox = mx == 1 ? xa : xa - 2.0 * p.sym_x, oy = my == 1 ? ya : ya - 2.0 * p.sym_y;
             const std::int64_t flags = (mx < 0 ? MIRROR_X : 0) | (my < 0 ? MIRROR_Y : 0);
-            grid.for_each_range(mx == 1 ? xa : 2.0 * p.sym_x - xa, my == 1 ? ya : 2.0 * p.sym_y - ya, za, 2.0 * p.h,
+            grid.for_each_range(mx == 1 ? xa : 2.0 * p.sym_x - xa, my == 1 ? ya : 2.0 * p.sym_y - ya, za, radius,
                                 fluid_only, [&](std::int64_t b0, std::int64_t b1) {
                 fl.reserve(b1 - b0);
                 bl.reserve(b1 - b0);
-                const double s2 = kernel.support2, oxl = ox, oyl = oy, zal = za, smx = mx, smy = my;
+                const double s2 = cut2, oxl = ox, oyl = oy, zal = za, smx = mx, smy = my;
                 const double* xs = x.data();
                 const double* ys = y.data();
                 const double* zs = z.data();
@@ -560,9 +595,8 @@ private:
             });
         };
         scan(1, 1, self);
-        const double reach = 2.0 * p.h;
-        const bool near_x = p.sym_x_on && xa - p.sym_x < reach;
-        const bool near_y = p.sym_y_on && p.dim == 3 && ya - p.sym_y < reach;
+        const bool near_x = p.sym_x_on && xa - p.sym_x < cut;
+        const bool near_y = p.sym_y_on && p.dim == 3 && ya - p.sym_y < cut;
         if (near_x) scan(-1, 1, -1);
         if (near_y) scan(1, -1, -1);
         if (near_x && near_y) scan(-1, -1, -1);
@@ -591,7 +625,7 @@ private:
     // feels a boundary particle and its mirror image with weights +-r_b/r_a that cancel, and
     // fluid crossed the body's bottom there (issue 6 note). The body force is the reaction of
     // what the fluid receives, so it stays exact either way.
-    void interact(bool record_bodies) {
+    void interact(bool record_bodies, bool reuse = false) {
         const std::int64_t n = static_cast<std::int64_t>(size());
         // per particle once, so the pair loops multiply instead of divide: P, 1/rho, P/rho^2
         inv_rho_.resize(n); press_r2_.resize(n);
@@ -617,6 +651,18 @@ private:
         // Fourtakas hydrostatic density difference of [SPH-5] as x = (rho0 g / B) (z_a - z_b): see
         // hydrostatic_density_difference, whose series and fallback this repeats without the division
         const double hyd_c = p.rho0 * p.gravity / b_eos_, rho0 = p.rho0;
+        // 2D and axisymmetric: the lists gathered here (pairs within 2h + skin) are kept for the
+        // corrector stage (step()); in 3D, with about 5x the neighbours, they are not (memory)
+        const bool store = p.dim == 2 && !reuse;
+        if (reuse && !lists_stored_) throw std::logic_error("interact: no stored neighbour lists to reuse");
+        const double cut = 2.0 * h + (p.dim == 2 ? list_skin() : 0.0), s2 = kernel.support2;
+        const double margin = reuse ? 0.0 : grid_margin();
+        if (store) {
+            lists_stored_ = true;
+            stored_.resize(nthreads);
+            for (auto& v : stored_) v.clear();
+            list_tid_.resize(n); list_off_.resize(n); list_nf_.resize(n); list_nb_.resize(n);
+        }
 #pragma omp parallel
         {
             const int tid = omp_get_thread_num();
@@ -632,24 +678,41 @@ private:
                     acc_x_[a] = acc_y_[a] = acc_z_[a] = arho_[a] = visc_[a] = 0.0;
                     continue;
                 }
-                fl.clear(); bl.clear();
-                // boundary particles see fluid only (boundary-boundary pairs do not interact)
-                gather_pairs(a, !fluid_a, fl, bl);
+                const std::int64_t* fe;
+                const std::int64_t* be;
+                std::size_t nfl, nbl;
+                if (reuse) {
+                    const std::int64_t* base = stored_[list_tid_[a]].data() + list_off_[a];
+                    fe = base; nfl = static_cast<std::size_t>(list_nf_[a]);
+                    be = base + nfl; nbl = static_cast<std::size_t>(list_nb_[a]);
+                } else {
+                    fl.clear(); bl.clear();
+                    // boundary particles see fluid only (boundary-boundary pairs do not interact)
+                    gather_pairs(a, !fluid_a, cut, margin, fl, bl);
+                    if (store) {
+                        std::vector<std::int64_t>& st = stored_[tid];
+                        list_tid_[a] = tid; list_off_[a] = static_cast<std::int64_t>(st.size());
+                        list_nf_[a] = static_cast<std::int32_t>(fl.n); list_nb_[a] = static_cast<std::int32_t>(bl.n);
+                        st.insert(st.end(), fl.e.begin(), fl.e.begin() + fl.n);
+                        st.insert(st.end(), bl.e.begin(), bl.e.begin() + bl.n);
+                    }
+                    fe = fl.e.data(); nfl = fl.n; be = bl.e.data(); nbl = bl.n;
+                }
                 double ax = 0, ay = 0, az = 0, ar = 0, vmax = 0, qa = 0;
                 const double xa = x[a], ya = y[a];
                 const double rhoa = rho[a], pa = press_[a], vxa = vx[a], vya = vy[a], vza = vz[a], za = z[a];
                 const double pa_r2 = press_r2_[a], inv_rhoa = inv_rho_[a], inv_xa = axi ? 1.0 / x[a] : 0.0;
                 if (!fluid_a) {
                     // a DBC boundary particle: [SPH-4] from its fluid neighbours
-                    for (std::size_t k = 0; k < fl.n; ++k) {
+                    for (std::size_t k = 0; k < nfl; ++k) {
                         std::int64_t b;
                         double dx, dy, dz, r2, sx, sy;
-                        pair_geometry(xa, ya, za, fl.e[k], wrap, b, dx, dy, dz, r2, sx, sy);
-                        const double t = 1.0 - 0.5 * std::sqrt(r2) * inv_h;
+                        pair_geometry(xa, ya, za, fe[k], wrap, b, dx, dy, dz, r2, sx, sy);
+                        const double t = std::max(0.0, 1.0 - 0.5 * std::sqrt(r2) * inv_h);   // 0 beyond 2h (list skin)
                         const double fk = fk_c * t * t * t;
                         const double vr = (vxa - sx * vx[b]) * dx + (vya - sy * vy[b]) * dy + (vza - vz[b]) * dz;
                         ar += pm_[b] * vr * fk;
-                        vmax = std::max(vmax, std::fabs(h * vr / (r2 + eta2)));
+                        vmax = std::max(vmax, r2 < s2 ? std::fabs(h * vr / (r2 + eta2)) : 0.0);
                     }
                     acc_x_[a] = acc_y_[a] = acc_z_[a] = 0.0;
                     arho_[a] = ar;
@@ -658,16 +721,15 @@ private:
                 }
                 // fluid neighbours of fluid a: [SPH-4] ([AX-1]: its (r, z) divergence part) with
                 // [SPH-5], [SPH-2] with [SPH-3] (axisymmetric: the ring form of [AX-2], r_b signed for
-                // mirror images). Branch-free, so that it vectorises: the Fourtakas term takes its
-                // series here, and the rare pairs outside the series' range are put right below.
+                // mirror images). Without branches on the pair: the Fourtakas term takes its series
+                // here, and the rare pairs outside the series' range are put right below.
                 const double dif = diffuse ? dcoef : 0.0, hyd = fourtakas ? hyd_c : 0.0, axf = axi ? 1.0 : 0.0;
                 int nbig = 0;
-#pragma omp simd reduction(+ : ax, ay, az, ar, qa, nbig) reduction(max : vmax)
-                for (std::size_t k = 0; k < fl.n; ++k) {
+                for (std::size_t k = 0; k < nfl; ++k) {
                     std::int64_t b;
                     double dx, dy, dz, r2, sx, sy;
-                    pair_geometry(xa, ya, za, fl.e[k], wrap, b, dx, dy, dz, r2, sx, sy);
-                    const double t = 1.0 - 0.5 * std::sqrt(r2) * inv_h;
+                    pair_geometry(xa, ya, za, fe[k], wrap, b, dx, dy, dz, r2, sx, sy);
+                    const double t = std::max(0.0, 1.0 - 0.5 * std::sqrt(r2) * inv_h);   // 0 beyond 2h (list skin)
                     const double fk = fk_c * t * t * t;
                     const double ux = vxa - sx * vx[b], uy = vya - sy * vy[b], uz = vza - vz[b];
                     const double vr = ux * dx + uy * dy + uz * dz;
@@ -675,7 +737,7 @@ private:
                     const double inv_r2e = 1.0 / (r2 + eta2);
                     ar += mb * vr * fk;
                     const double mu = h * vr * inv_r2e;   // [SPH-3]'s mu_ab
-                    vmax = std::max(vmax, std::fabs(mu));
+                    vmax = std::max(vmax, r2 < s2 ? std::fabs(mu) : 0.0);
                     // [SPH-5], Fourtakas: rho^H_ab by its series in x = rho0 g z_ab / B
                     const double xh = hyd * (za - z[b]);
                     nbig += std::fabs(xh) > 0.05 ? 1 : 0;
@@ -691,13 +753,13 @@ private:
                 }
                 if (nbig > 0) {
                     // |x| > 0.05 (c0 far below 10 sqrt(g d), or h large): the exact rho^H_ab in place of the series
-                    for (std::size_t k = 0; k < fl.n; ++k) {
+                    for (std::size_t k = 0; k < nfl; ++k) {
                         std::int64_t b;
                         double dx, dy, dz, r2, sx, sy;
-                        pair_geometry(xa, ya, za, fl.e[k], wrap, b, dx, dy, dz, r2, sx, sy);
+                        pair_geometry(xa, ya, za, fe[k], wrap, b, dx, dy, dz, r2, sx, sy);
                         const double xh = hyd * (za - z[b]);
-                        if (!(std::fabs(xh) > 0.05)) continue;
-                        const double t = 1.0 - 0.5 * std::sqrt(r2) * inv_h, fk = fk_c * t * t * t;
+                        if (!(std::fabs(xh) > 0.05) || !(r2 < s2)) continue;
+                        const double t = std::max(0.0, 1.0 - 0.5 * std::sqrt(r2) * inv_h), fk = fk_c * t * t * t;
                         const double series = rho0 * xh * (1.0 / 7.0 + xh * (-3.0 / 49.0 + xh * (13.0 / 343.0)));
                         const double exact = hydrostatic_density_difference(za, z[b], rho0, p.gravity, b_eos_);
                         ar += dif * (series - exact) * (-r2 * fk) / (r2 + eta2) * (pm_[b] * inv_rho_[b]);
@@ -705,18 +767,18 @@ private:
                 }
                 // boundary neighbours of fluid a: continuity, and the area form of [SPH-2] with [SPH-3]
                 // (also in the axisymmetric mode); their reaction is the force on the body
-                for (std::size_t k = 0; k < bl.n; ++k) {
+                for (std::size_t k = 0; k < nbl; ++k) {
                     std::int64_t b;
                     double dx, dy, dz, r2, sx, sy;
-                    pair_geometry(xa, ya, za, bl.e[k], wrap, b, dx, dy, dz, r2, sx, sy);
-                    const double t = 1.0 - 0.5 * std::sqrt(r2) * inv_h;
+                    pair_geometry(xa, ya, za, be[k], wrap, b, dx, dy, dz, r2, sx, sy);
+                    const double t = std::max(0.0, 1.0 - 0.5 * std::sqrt(r2) * inv_h);   // 0 beyond 2h (list skin)
                     const double fk = fk_c * t * t * t;
                     const double ux = vxa - sx * vx[b], uy = vya - sy * vy[b], uz = vza - vz[b];
                     const double vr = ux * dx + uy * dy + uz * dz;
                     const double mb = pm_[b], rhob = rho[b];
                     ar += mb * vr * fk;
                     const double mu = h * vr / (r2 + eta2);
-                    vmax = std::max(vmax, std::fabs(mu));
+                    vmax = std::max(vmax, r2 < s2 ? std::fabs(mu) : 0.0);
                     const double pib = (vr < 0.0 && alpha_v != 0.0) ? -alpha_v * c0 * mu * 2.0 / (rhoa + rhob) : 0.0;
                     const double s = -mb * ((pa + press_[b]) * inv_rhoa * inv_rho_[b] + pib) * fk;
                     ax += s * dx; ay += s * dy; az += s * dz;
@@ -769,6 +831,7 @@ private:
         const int dim = p.dim;
         const bool wrap = grid.periodic[0] || grid.periodic[1] || grid.periodic[2];
         const double inv_h = 1.0 / p.h, fk_c = -5.0 * kernel.alpha / (p.h * p.h), w_c = kernel.alpha;
+        const double margin = grid_margin();   // the grid may be a stage old
         const int nthreads = omp_get_max_threads();
         if (static_cast<int>(fluid_pairs_.size()) < nthreads) { fluid_pairs_.resize(nthreads); bound_pairs_.resize(nthreads); }
 #pragma omp parallel
@@ -781,7 +844,7 @@ private:
                 if (gx[a] == 0.0 && gy[a] == 0.0 && gz[a] == 0.0) continue;   // no ghost: plain DBC
                 const double xg = x[a] + gx[a], yg = y[a] + gy[a], zg = z[a] + gz[a];
                 fl.clear(); unused.clear();
-                gather_pairs_at(xg, yg, zg, -1, true, fl, unused);
+                gather_pairs_at(xg, yg, zg, -1, true, 2.0 * p.h, margin, fl, unused);
                 // 4x4 system in 3D (x, y, z); in 2D the y row/column is replaced by identity
                 double m[4][4] = {{0}}, rhs[4] = {0, 0, 0, 0};
                 double shep_num = 0, shep_den = 0;
