@@ -50,6 +50,47 @@ def test_neighbour_search_equals_brute_force(dim, periodic):
     assert cell.sum() > 0
 
 
+def _dam_break(dim, dp, reuse_lists=True):
+    """A small dam break (column 0.1 x 0.2 m, 3D 0.1 m wide) with DBC walls."""
+    a = 0.1
+    hi = (6 * a, a if dim == 3 else 0.0, 3 * a)
+    st = sph.SolverSettings(dim=dim, dp=dp, c0=20 * math.sqrt(9.81 * 2 * a), lo=(0, 0, 0), hi=hi,
+                            reuse_lists=reuse_lists)
+    lay = sph.wall_layers(dp, dim)
+    fl = sph.lattice((0, 0, 0), (a, hi[1], 2 * a), dp, dim)
+    wa = sph.box_walls((0, 0, 0), hi, dp, dim, lay)
+    ps = sph.assemble([(fl, 0, -1), (wa, 1, -1)], dp, dim, 1000.0, 9.81, st.eos_b, 2 * a)
+    return sph.make_simulation(st, ps)
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_neighbour_search_after_steps_equals_brute_force(dim):
+    # between steps the cell list is a stage old (particles moved since it was built): the
+    # searches widen by the largest drift, so they still find exactly the pairs within 2h
+    sim = _dam_break(dim, 0.01 if dim == 2 else 0.02)
+    for _ in range(30):
+        sim.step()
+    np.testing.assert_array_equal(sim.neighbour_counts(False), sim.neighbour_counts(True))
+
+
+def test_corrector_reuses_neighbour_lists_with_the_same_result():
+    # 2D: the corrector stage reuses the predictor's lists (pairs within 2h + skin; the skin
+    # pairs add exact zeros), so the state after 50 steps equals, to the last bit up to the
+    # order of the sums (1e-12 relative allows for it), the state with fresh lists each stage
+    runs = []
+    for reuse in (True, False):
+        sim = _dam_break(2, 0.005, reuse_lists=reuse)
+        for _ in range(50):
+            sim.step()
+        a = sim.arrays()
+        o = np.argsort(a["id"])
+        runs.append((sim.list_reuses, {k: a[k][o] for k in ("x", "z", "vx", "vz", "rho")}))
+    assert runs[0][0] == 50 and runs[1][0] == 0
+    for k, v in runs[0][1].items():
+        np.testing.assert_allclose(v, runs[1][1][k], rtol=1e-12, atol=1e-12 * np.abs(runs[1][1][k]).max(),
+                                   err_msg=k)
+
+
 def _lattice_box(dim, dp, n_side, periodic=(True, True, True)):
     pts = sph.lattice((0, 0, 0), (n_side * dp, n_side * dp, n_side * dp), dp, dim)
     n = len(pts)

@@ -193,6 +193,7 @@ class SolverSettings:
     symmetry: tuple = (None, None)   # positions of the mirror planes x = ., y = . (None: none)
     axisymmetric: bool = False   # dim 2 as the meridian plane (r = x >= 0, z), SPEC section 5b
     relax: tuple = ()            # (until [s], rate [1/s]): start-up relaxation of all fluid velocities
+    reuse_lists: bool = True     # 2D / axisymmetric: the corrector reuses the predictor's neighbour lists
 
     @property
     def h(self):
@@ -230,6 +231,7 @@ def make_simulation(settings: SolverSettings, particles: ParticleSet):
     p.axisymmetric = bool(settings.axisymmetric)
     if settings.relax:
         p.relax_until, p.relax_rate = (float(v) for v in settings.relax)
+    p.reuse_lists = bool(settings.reuse_lists)
     if settings.axisymmetric:
         sx = None   # the axis is the mirror plane; the core sets it
     if sx is not None:

@@ -58,6 +58,9 @@ struct Params {
     // start-up relaxation: until relax_until [s] every fluid velocity is relaxed towards zero at
     // relax_rate [1/s], so the lattice settles into the discrete equilibrium before the test starts
     double relax_until = 0.0, relax_rate = 0.0;
+    // 2D and axisymmetric: the corrector stage reuses the predictor's neighbour lists (off: both
+    // stages gather afresh; the results are the same, the tests compare them)
+    bool reuse_lists = true;
 };
 
 // Prescribed rigid-body motion: displacement and velocity tabulated in time (linear interpolation).
@@ -199,7 +202,7 @@ public:
         place_bodies(time + h2);
         // forces at t^{n+1/2}: the neighbour lists of t^n hold every pair within 2h + skin, so
         // they serve again while the predictor's drift moved no pair closer by more than the skin
-        const bool reuse = lists_stored_ && 2.0 * grid_margin() <= list_skin();
+        const bool reuse = p.reuse_lists && lists_stored_ && 2.0 * grid_margin() <= list_skin();
         if (reuse) { refresh_pair_mass(); ++list_reuses; }
         else sort();
         if (mdbc) boundary_pass();
@@ -398,7 +401,6 @@ private:
     std::vector<double> sort_x_, sort_y_, sort_z_;   // positions when the grid was built
     // neighbour lists stored by the last interaction that gathered them, for the next stage:
     // per thread the entries, per particle the thread, offset and fluid / boundary counts
-    std::vector<std::vector<std::int64_t>> stored_;
     std::vector<int> list_tid_;
     std::vector<std::int64_t> list_off_;
     std::vector<std::int32_t> list_nf_, list_nb_;
@@ -550,6 +552,9 @@ private:
         r2 = dx * dx + dy * dy + dz * dz;
     }
     std::vector<PairList> fluid_pairs_, bound_pairs_;   // per thread
+    // the stored neighbour lists' entries, per thread (PairList: cache-line aligned, so the threads'
+    // appends do not share a line); see list_tid_
+    std::vector<PairList> stored_;
 
     // The neighbours of particle a (the same pairs as for_point_pairs) into fl (fluid) and bl
     // (boundary). Written out rather than through for_point_pairs' callback: with the values the
@@ -682,7 +687,7 @@ private:
                 const std::int64_t* be;
                 std::size_t nfl, nbl;
                 if (reuse) {
-                    const std::int64_t* base = stored_[list_tid_[a]].data() + list_off_[a];
+                    const std::int64_t* base = stored_[list_tid_[a]].e.data() + list_off_[a];
                     fe = base; nfl = static_cast<std::size_t>(list_nf_[a]);
                     be = base + nfl; nbl = static_cast<std::size_t>(list_nb_[a]);
                 } else {
@@ -690,11 +695,13 @@ private:
                     // boundary particles see fluid only (boundary-boundary pairs do not interact)
                     gather_pairs(a, !fluid_a, cut, margin, fl, bl);
                     if (store) {
-                        std::vector<std::int64_t>& st = stored_[tid];
-                        list_tid_[a] = tid; list_off_[a] = static_cast<std::int64_t>(st.size());
+                        PairList& st = stored_[tid];
+                        list_tid_[a] = tid; list_off_[a] = static_cast<std::int64_t>(st.n);
                         list_nf_[a] = static_cast<std::int32_t>(fl.n); list_nb_[a] = static_cast<std::int32_t>(bl.n);
-                        st.insert(st.end(), fl.e.begin(), fl.e.begin() + fl.n);
-                        st.insert(st.end(), bl.e.begin(), bl.e.begin() + bl.n);
+                        st.reserve(static_cast<std::int64_t>(fl.n + bl.n));
+                        std::copy(fl.e.begin(), fl.e.begin() + fl.n, st.e.begin() + st.n);
+                        std::copy(bl.e.begin(), bl.e.begin() + bl.n, st.e.begin() + st.n + fl.n);
+                        st.n += fl.n + bl.n;
                     }
                     fe = fl.e.data(); nfl = fl.n; be = bl.e.data(); nbl = bl.n;
                 }
