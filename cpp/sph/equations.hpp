@@ -39,11 +39,18 @@ inline T diffusion_term(T drho_dyn, T r2, T fk, T eta2, T mb, T rhob) {
 // x = rho0 g dz / B is about 1e-3 for neighbours (dz < 2h, c0 >= 10 sqrt(g d)), so the
 // binomial series to third order (relative error 2e-5 at |x| = 0.05, 4e-10 at 1e-3)
 // replaces std::pow on the hot path; larger |x| falls back to pow.
+// The series alone, rho0 ((1 + x)^(1/7) - 1) to third order in x (the pair loop calls it
+// without branches and puts the rare |x| > 0.05 right afterwards).
+template <class T>
+inline T hydrostatic_series(T x, T rho0) {
+    return rho0 * x * (T(1) / T(7) + x * (T(-3) / T(49) + x * (T(13) / T(343))));
+}
+
 template <class T>
 inline T hydrostatic_density_difference(T za, T zb, T rho0, T g, T b) {
     const T x = rho0 * g * (za - zb) / b;
     if (std::fabs(x) > T(0.05)) return rho0 * (std::pow(T(1) + x, T(1) / T(7)) - T(1));
-    return rho0 * x * (T(1) / T(7) + x * (T(-3) / T(49) + x * (T(13) / T(343))));
+    return hydrostatic_series(x, rho0);
 }
 
 }  // namespace wec::sph

@@ -748,7 +748,7 @@ private:
                     // [SPH-5], Fourtakas: rho^H_ab by its series in x = rho0 g z_ab / B
                     const double xh = hyd * (za - z[b]);
                     nbig += std::fabs(xh) > 0.05 ? 1 : 0;
-                    const double drho = rhob - rhoa - rho0 * xh * (1.0 / 7.0 + xh * (-3.0 / 49.0 + xh * (13.0 / 343.0)));
+                    const double drho = rhob - rhoa - hydrostatic_series(xh, rho0);
                     ar += dif * drho * (-r2 * fk) * inv_r2e * (mb * inv_rho_[b]);   // diffusion_term, no divisions
                     // [SPH-3]: Pi_ab = -alpha c0 mu_ab / rhobar for approaching pairs
                     const double pib = vr < 0.0 ? -alpha_v * c0 * mu * 2.0 / (rhoa + rhob) : 0.0;
@@ -767,7 +767,7 @@ private:
                         const double xh = hyd * (za - z[b]);
                         if (!(std::fabs(xh) > 0.05) || !(r2 < s2)) continue;
                         const double t = std::max(0.0, 1.0 - 0.5 * std::sqrt(r2) * inv_h), fk = fk_c * t * t * t;
-                        const double series = rho0 * xh * (1.0 / 7.0 + xh * (-3.0 / 49.0 + xh * (13.0 / 343.0)));
+                        const double series = hydrostatic_series(xh, rho0);
                         const double exact = hydrostatic_density_difference(za, z[b], rho0, p.gravity, b_eos_);
                         ar += dif * (series - exact) * (-r2 * fk) / (r2 + eta2) * (pm_[b] * inv_rho_[b]);
                     }
