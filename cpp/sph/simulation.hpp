@@ -202,7 +202,8 @@ public:
         place_bodies(time + h2);
         // forces at t^{n+1/2}: the neighbour lists of t^n hold every pair within 2h + skin, so
         // they serve again while the predictor's drift moved no pair closer by more than the skin
-        const bool reuse = p.reuse_lists && lists_stored_ && 2.0 * grid_margin() <= list_skin();
+        stale_margin_ = grid_margin();
+        const bool reuse = p.reuse_lists && lists_stored_ && 2.0 * stale_margin_ <= list_skin();
         if (reuse) { refresh_pair_mass(); ++list_reuses; }
         else sort();
         if (mdbc) boundary_pass();
@@ -227,6 +228,7 @@ public:
         apply_damping(dt);
         wrap_periodic();
         refresh_pair_mass();
+        stale_margin_ = grid_margin();
         ++steps;
         check();
         return dt;
@@ -399,6 +401,9 @@ private:
     std::vector<int> is_bound_;
     std::vector<double> area_mass_;   // axisymmetric: mu_a = m_a / (2 pi r_a)
     std::vector<double> sort_x_, sort_y_, sort_z_;   // positions when the grid was built
+    // grid_margin() whenever positions moved without a sort (after the predictor, at the end of a
+    // step; 0 after a sort): the searches read it instead of repeating the O(N) pass per point
+    double stale_margin_ = 0.0;
     // neighbour lists stored by the last interaction that gathered them, for the next stage:
     // per thread the entries, per particle the thread, offset and fluid / boundary counts
     std::vector<int> list_tid_;
@@ -446,6 +451,7 @@ private:
         permute(body, iscratch_);
         permute(id, lscratch_);
         sort_x_ = x; sort_y_ = y; sort_z_ = z;
+        stale_margin_ = 0.0;
         lists_stored_ = false;   // the stored lists' indices belong to the old order
         refresh_pair_mass();
     }
@@ -483,7 +489,7 @@ private:
     template <class F>
     void for_point_pairs(double xa, double ya, double za, std::int64_t self, bool fluid_only, F&& f) const {
         const double s2 = kernel.support2;
-        const double radius = 2.0 * p.h + grid_margin();   // the grid may be a stage old
+        const double radius = 2.0 * p.h + stale_margin_;   // the grid may be a stage old
         const bool wrap = grid.periodic[0] || grid.periodic[1] || grid.periodic[2];
         const double* xs = x.data();
         const double* ys = y.data();
@@ -661,7 +667,7 @@ private:
         const bool store = p.dim == 2 && !reuse;
         if (reuse && !lists_stored_) throw std::logic_error("interact: no stored neighbour lists to reuse");
         const double cut = 2.0 * h + (p.dim == 2 ? list_skin() : 0.0), s2 = kernel.support2;
-        const double margin = reuse ? 0.0 : grid_margin();
+        const double margin = stale_margin_;
         if (store) {
             lists_stored_ = true;
             stored_.resize(nthreads);
@@ -838,7 +844,7 @@ private:
         const int dim = p.dim;
         const bool wrap = grid.periodic[0] || grid.periodic[1] || grid.periodic[2];
         const double inv_h = 1.0 / p.h, fk_c = -5.0 * kernel.alpha / (p.h * p.h), w_c = kernel.alpha;
-        const double margin = grid_margin();   // the grid may be a stage old
+        const double margin = stale_margin_;   // the grid may be a stage old
         const int nthreads = omp_get_max_threads();
         if (static_cast<int>(fluid_pairs_.size()) < nthreads) { fluid_pairs_.resize(nthreads); bound_pairs_.resize(nthreads); }
 #pragma omp parallel
