@@ -18,6 +18,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "sph/equations.hpp"
@@ -630,6 +631,8 @@ private:
         return q;
     }
     std::vector<PairList> fluid_pairs_, bound_pairs_;   // per thread
+    // one fluid-fluid pair's share of the sums in interact()
+    struct FluidPair { double ar, ax, ay, az, qa, qz, vm, big; };
 
     // The neighbours of particle a (the same pairs as for_point_pairs) into fl (fluid) and bl
     // (boundary). Written out rather than through for_point_pairs' callback: with the values the
@@ -794,31 +797,77 @@ private:
                 const double beta = blend ? (p.axi_momentum == 2 ? 1.0 : 1.0 - xa / (2.0 * h)) : 0.0,
                              ring_w = 1.0 - beta;
                 int nbig = 0;
-                for (std::size_t k = 0; k < nfl; ++k) {
-                    const PairTerms q = pair_terms(xa, ya, za, vxa, vya, vza, fe[k], wrap, inv_h, fk_c);
-                    const std::int64_t b = q.b;
-                    const double dx = q.dx, dy = q.dy, dz = q.dz, r2 = q.r2, sx = q.sx, fk = q.fk, vr = q.vr;
-                    const double mb = pm_[b], rhob = rho[b];
+                // The fluid pairs as one SIMD loop (issue 3: the pair arithmetic is bound by the
+                // latency of the square root and the divisions; with the list gathered, lanes
+                // take neighbours side by side): no branch on the pair, the mirror signs and the
+                // approaching-pair selection as arithmetic, the periodic wrap only in the scalar
+                // twin of the loop.
+                const double sym_x = p.sym_x, sym_y = p.sym_y;
+                const double* xs = x.data();
+                const double* ys = y.data();
+                const double* zs = z.data();
+                const double* vxs = vx.data();
+                const double* vys = vy.data();
+                const double* vzs = vz.data();
+                const double* rhos = rho.data();
+                const double* pms = pm_;
+                const double* irs = inv_rho_.data();
+                const double* prs = press_.data();
+                const double* pr2s = press_r2_.data();
+                const double avc = -2.0 * alpha_v * c0;
+                // the pressure term's forms as weights (a select on a loop-invariant flag stops
+                // the vectorizer): the area form in 2D and 3D, the ring form in the axisymmetric
+                // mode, blended near the axis (axi_momentum 1) or the area form (2)
+                const double w_ring = axi ? ring_w : 0.0, w_area = axi ? beta : 1.0;
+                auto fluid_pair = [&](std::int64_t e, auto wrap_tag) {
+                    constexpr bool W = decltype(wrap_tag)::value;
+                    const std::int64_t b = e & INDEX_MASK;
+                    const double sx = (e & MIRROR_X) ? -1.0 : 1.0, sy = (e & MIRROR_Y) ? -1.0 : 1.0;
+                    double dx = xa - (1.0 - sx) * sym_x - sx * xs[b];
+                    double dy = ya - (1.0 - sy) * sym_y - sy * ys[b];
+                    double dz = za - zs[b];
+                    if constexpr (W) { dx = grid.wrap(dx, 0); dy = grid.wrap(dy, 1); dz = grid.wrap(dz, 2); }
+                    const double r2 = dx * dx + dy * dy + dz * dz;
+                    const double t = std::max(0.0, 1.0 - 0.5 * std::sqrt(r2) * inv_h);
+                    const double fk = fk_c * t * t * t;
+                    const double vr = (vxa - sx * vxs[b]) * dx + (vya - sy * vys[b]) * dy + (vza - vzs[b]) * dz;
+                    const double mb = pms[b], rhob = rhos[b];
                     const double inv_r2e = 1.0 / (r2 + eta2);
-                    ar += mb * vr * fk;
                     const double mu = h * vr * inv_r2e;   // [SPH-3]'s mu_ab
-                    vmax = std::max(vmax, r2 < s2 ? std::fabs(mu) : 0.0);
                     // [SPH-5], Fourtakas: rho^H_ab by its series in x = rho0 g z_ab / B
-                    const double xh = hyd * (za - z[b]);
-                    nbig += std::fabs(xh) > 0.05 ? 1 : 0;
+                    const double xh = hyd * dz;
                     const double drho = rhob - rhoa - hydrostatic_series(xh, rho0);
-                    ar += dif * drho * (-r2 * fk) * inv_r2e * (mb * inv_rho_[b]);   // diffusion_term, no divisions
+                    FluidPair c;
+                    c.ar = mb * vr * fk + dif * drho * (-r2 * fk) * inv_r2e * (mb * irs[b]);   // diffusion_term, no divisions
+                    c.vm = r2 < s2 ? std::fabs(mu) : 0.0;
+                    c.big = std::fabs(xh) > 0.05 ? 1.0 : 0.0;
                     // [SPH-3]: Pi_ab = -alpha c0 mu_ab / rhobar for approaching pairs
-                    const double pib = vr < 0.0 ? -alpha_v * c0 * mu * 2.0 / (rhoa + rhob) : 0.0;
-                    const double pc = axi ? (blend ? ring_w * (pa_r2 + (sx * x[b]) * inv_xa * press_r2_[b]) +
-                                                         beta * ((pa + press_[b]) * inv_rhoa * inv_rho_[b])
-                                                   : pa_r2 + (sx * x[b]) * inv_xa * press_r2_[b])
-                                          : (pa + press_[b]) * inv_rhoa * inv_rho_[b];
-                    const double s = -mb * (pc + pib) * fk;
-                    qa -= axf * mb * dx * dx * fk;   // Q_a = sum_b mu_b (r_b - r_a) dW/dr_a over ring pairs
-                    qz -= axf * mb * dx * dz * fk;   // its z twin (the corrected form's z hoop term)
-                    ax += s * dx; ay += s * dy; az += s * dz;
+                    const double pib = vr < 0.0 ? avc * mu / (rhoa + rhob) : 0.0;
+                    const double ring = pa_r2 + (sx * xs[b]) * inv_xa * pr2s[b];   // r_b signed for mirror images
+                    const double area = (pa + prs[b]) * inv_rhoa * irs[b];
+                    const double sc = -mb * (w_ring * ring + w_area * area + pib) * fk;
+                    c.qa = -axf * mb * dx * dx * fk;   // Q_a = sum_b mu_b (r_b - r_a) dW/dr_a over ring pairs
+                    c.qz = -axf * mb * dx * dz * fk;   // its z twin (the corrected form's z hoop term)
+                    c.ax = sc * dx; c.ay = sc * dy; c.az = sc * dz;
+                    return c;
+                };
+                double vm = 0.0, big = 0.0;
+                if (!wrap) {
+#pragma omp simd reduction(+ : ar, ax, ay, az, qa, qz, big) reduction(max : vm)
+                    for (std::size_t k = 0; k < nfl; ++k) {
+                        const FluidPair c = fluid_pair(fe[k], std::false_type{});
+                        ar += c.ar; ax += c.ax; ay += c.ay; az += c.az; qa += c.qa; qz += c.qz;
+                        vm = std::max(vm, c.vm); big += c.big;
+                    }
+                } else {
+                    for (std::size_t k = 0; k < nfl; ++k) {
+                        const FluidPair c = fluid_pair(fe[k], std::true_type{});
+                        ar += c.ar; ax += c.ax; ay += c.ay; az += c.az; qa += c.qa; qz += c.qz;
+                        vm = std::max(vm, c.vm); big += c.big;
+                    }
                 }
+                vmax = std::max(vmax, vm);
+                nbig += static_cast<int>(big);
                 if (nbig > 0) {
                     // |x| > 0.05 (c0 far below 10 sqrt(g d), or h large): the exact rho^H_ab in place of the series
                     for (std::size_t k = 0; k < nfl; ++k) {
