@@ -4,7 +4,7 @@ break with obstacle (cases/dambreak3d.toml) and the 2D dam break at three sizes,
 the initial state (after 20 warm-up steps), three times, the fastest kept (shared cores).
 
     python benchmarks/bench_sph_throughput.py [--steps 100] [--whole-run 0.02] [--only whole]
-        [--skins 0.05,0.1] [--no-fresh]
+        [--skins 0.05,0.1] [--no-fresh] [--whole-threads 1,2]
 
 The neighbour lists serve several stages while the particles drift less than half their skin,
 so the cost of a step depends on the flow: the 40-step windows right after the gate opens
@@ -12,7 +12,8 @@ so the cost of a step depends on the flow: the 40-step windows right after the g
 times the whole 3D dam break (t = 0 to 1 s, 2 threads) at that dp with the lists reused and with
 a fresh search at every stage, the figure to compare with other codes' run times; --skins
 times the whole run at each of these list skins (in units of h; the core's default is 0.05) and
---no-fresh leaves out the run without lists.
+--no-fresh leaves out the run without lists; --whole-threads runs each whole-run variant
+with these OpenMP thread counts (default 2).
 
 Each run is a subprocess (benchmarks/_time_steps.py) so OMP_NUM_THREADS takes effect.
 """
@@ -33,6 +34,7 @@ ap.add_argument("--whole-run", type=float, default=None, help="dp of the whole-r
 ap.add_argument("--only", choices=("windows", "whole"), default=None)
 ap.add_argument("--skins", default="0.05", help="list skins [h] of the whole-run timings")
 ap.add_argument("--no-fresh", action="store_true", help="whole run: leave out the run without lists")
+ap.add_argument("--whole-threads", default="2", help="OpenMP thread counts of the whole-run timings")
 args = ap.parse_args()
 # 3D: the issue's reference resolutions and a coarser one (with our four wall layers the three
 # span only 6.6x in particle count); 2D: a 10x span
@@ -72,24 +74,28 @@ whole = []
 if args.whole_run and args.only != "windows":
     case = runs["3d"][0]
     variants = [(True, float(v)) for v in args.skins.split(",")] + ([] if args.no_fresh else [(False, None)])
-    for reuse, skin in variants:
-        env = dict(os.environ, OMP_NUM_THREADS="2")
+    threads_list = [int(v) for v in args.whole_threads.split(",")]
+    for (reuse, skin), threads in ((v, t) for v in variants for t in threads_list):
+        env = dict(os.environ, OMP_NUM_THREADS=str(threads))
         cmd = [sys.executable, CHILD, str(case), "0", str(args.whole_run), "--until", "1.0"]
         cmd += ["--skin", str(skin)] if reuse else ["--no-reuse"]
         r = subprocess.run(cmd, env=env, check=True, capture_output=True, text=True)
         res = json.loads(r.stdout.strip().splitlines()[-1])
-        res.update(dp=args.whole_run, threads=2, reuse_lists=reuse, list_skin=skin,
+        res.update(dp=args.whole_run, threads=threads, reuse_lists=reuse, list_skin=skin,
                    steps_per_s=res["steps"] / res["wall_s"])
         how = f"reused (skin {skin:g} h)" if reuse else "fresh every stage"
-        print(f"3d whole run to t = {res['simulated_time_s']:.2f} s, dp = {args.whole_run:g} m, {res['particles']} "
+        print(f"3d whole run to t = {res['simulated_time_s']:.2f} s, dp = {args.whole_run:g} m, {threads} "
+              f"thread{'s' if threads > 1 else ''}, {res['particles']} "
               f"particles, lists {how}: {res['steps']} steps in "
               f"{res['wall_s']:.0f} s = {res['steps_per_s']:.3g} steps/s, {res['particle_steps_per_s']:.3g} "
               f"particle-steps/s (lists reused at {100 * res['list_reuse_fraction']:.0f} % of the stages), "
               f"peak RSS {res['peak_rss_bytes'] / res['particles']:.0f} B/particle")
         whole.append(res)
 def whole_key(r):
-    """A whole-run row's dp and list setting (rows written before list_skin existed used 0.05 h)."""
-    return (r.get("dp"), bool(r.get("reuse_lists")), r.get("list_skin") or (0.05 if r.get("reuse_lists") else 0.0))
+    """A whole-run row's dp, list setting and threads (rows written before list_skin existed used
+    0.05 h; all rows before --whole-threads ran on 2 threads)."""
+    return (r.get("dp"), bool(r.get("reuse_lists")), r.get("list_skin") or (0.05 if r.get("reuse_lists") else 0.0),
+            r.get("threads", 2))
 
 
 old_json = read("bench_sph_throughput")   # a partial run (--only) keeps the other part's figures

@@ -8,12 +8,14 @@ analysed. Points already in the JSON are kept (the study resumes); the JSON is r
 atomically after every point.
 
 Each row records the form of [AX-2] it ran with (`axi_momentum`; rows written before the
-corrected ring form became the default carry "ring_uncorrected"), and a point counts as done
-only for the same periods and form.
+corrected ring form became the default carry "ring_uncorrected") and the sound-speed factor
+(`coefsound`, c0 = coefsound sqrt(g d); 15 unless given), and a point counts as done only for
+the same periods, form and coefsound. `--coefsound` shows how Cd depends on the artificial
+viscosity, whose kinematic viscosity alpha h c0 / 8 grows with c0 at a fixed alpha and h.
 
 Run alone (OpenMP threads spin):
     python benchmarks/ladder_axisymmetric.py [--periods 3] [--points cylinder2:20,25,30 cylinder1:28]
-        [--form ring]
+        [--form ring] [--coefsound 15]
 Writes benchmarks/ladder_axisymmetric.json.
 """
 from __future__ import annotations
@@ -34,18 +36,22 @@ from wecpipe.cases import load_case
 REFERENCE = {"cylinder2": {"sph": 1.50, "experiment": 1.4}, "cylinder1": {"sph": 1.65, "experiment": 1.5}}
 
 
-def one(name, d_over_dp, periods, alpha=None, form="ring"):
+def one(name, d_over_dp, periods, alpha=None, form="ring", coefsound=None):
     """One axisymmetric forced-heave run of case `name`, the last periods - 1 analysed: alpha
     (default: the case's) > 0 takes B33 from BEM for Cd; alpha = 0 is the inviscid run, whose
     A33 and B33 are compared with BEM."""
     case = load_case(ROOT / "cases" / f"{name}.toml")
-    case = dataclasses.replace(case, forced_heave=dataclasses.replace(case.forced_heave, axi_momentum=form))
+    fh = dataclasses.replace(case.forced_heave, axi_momentum=form)
+    if coefsound is not None:
+        fh = dataclasses.replace(fh, coefsound=coefsound)
+    case = dataclasses.replace(case, forced_heave=fh)
     coeffs, _ = hydro.load_coefficients(case, None)
     omega = 2 * math.pi / case.forced_heave.period
     a33, b33, _fe = coeffs.at(np.array([omega]))
     alpha = case.forced_heave.alpha if alpha is None else alpha
     fs = forced.setup(case, dim="axi", d_over_dp=d_over_dp, alpha=alpha)
-    row = {"case": name, "d_over_dp": d_over_dp, "axi_momentum": form, "dp": fs.dp, "alpha": alpha,
+    row = {"case": name, "d_over_dp": d_over_dp, "axi_momentum": form, "coefsound": fh.coefsound, "dp": fs.dp,
+           "alpha": alpha,
            "particles": fs.counts["total"],
            "fluid_particles": fs.counts["fluid"], "periods": periods, "amplitude": fs.amplitude,
            "period": case.forced_heave.period, "kc": fs.kc, "a33_bem": float(a33[0]), "b33_bem": float(b33[0])}
@@ -65,7 +71,7 @@ def one(name, d_over_dp, periods, alpha=None, form="ring"):
 
 def extrapolate(rows, target=50):
     """Wall time at D/dp = target from a power law fitted to the measured runs of one case."""
-    ok = [r for r in rows if r["status"] == "ok"]
+    ok = [r for r in rows if r["status"] == "ok" and r.get("coefsound", 15.0) == 15.0]
     if len(ok) < 2:
         return None
     x = np.log([r["d_over_dp"] for r in ok])
@@ -85,18 +91,20 @@ def main():
     ap.add_argument("--points", nargs="+", default=["cylinder2:20,25,30", "cylinder1:28"],
                     help="CASE:N1,N2,... (D/dp values)")
     ap.add_argument("--form", default="ring", help="forced_heave.axi_momentum ([AX-2])")
+    ap.add_argument("--coefsound", type=float, default=15.0, help="forced_heave.coefsound (c0 / sqrt(g d))")
     args = ap.parse_args()
     path = HERE / "ladder_axisymmetric.json"
     rows = json.loads(path.read_text())["runs"] if path.exists() else []
     for r in rows:
         r.setdefault("axi_momentum", "ring_uncorrected")   # written before the corrected form
-    done = {(r["case"], r["d_over_dp"], r["periods"], r["axi_momentum"]) for r in rows}
+        r.setdefault("coefsound", 15.0)                    # written before --coefsound
+    done = {(r["case"], r["d_over_dp"], r["periods"], r["axi_momentum"], r["coefsound"]) for r in rows}
     for spec in args.points:
         name, ns = spec.split(":")
         for n in (float(v) for v in ns.split(",")):
-            if (name, n, args.periods, args.form) in done:
+            if (name, n, args.periods, args.form, args.coefsound) in done:
                 continue
-            r = one(name, n, args.periods, form=args.form)
+            r = one(name, n, args.periods, form=args.form, coefsound=args.coefsound)
             rows.append(r)
             msg = (f"A33 = {r['added_mass']:.3g} kg (BEM {r['a33_bem']:.3g}), Cd = {r['drag_coefficient']:.3g} "
                    f"+- {r['spread']['drag_coefficient']:.2g} (paper SPH {REFERENCE[name]['sph']}), "
