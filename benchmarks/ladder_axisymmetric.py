@@ -1,6 +1,6 @@
 """Issue 6 ladder (d): Cd of cylinder2 and cylinder1 from the axisymmetric forced heave at
 increasing D/dp, against SPEC section 1, with wall time and particle count per run, and the
-cost of D/dp = 50 extrapolated from the measured scaling.
+cost of D/dp = 50 and 100 extrapolated from the measured scaling.
 
 Each run is the viscous test of `wecpipe forced-heave CASE --axisymmetric` (alpha = 0.01, B33
 from BEM, the case's amplitude and period) for `--periods` periods, the last periods - 1
@@ -71,7 +71,10 @@ def one(name, d_over_dp, periods, alpha=None, form="ring", coefsound=None):
 
 def extrapolate(rows, target=50):
     """Wall time at D/dp = target from a power law fitted to the measured runs of one case."""
-    ok = [r for r in rows if r["status"] == "ok" and r.get("coefsound", 15.0) == 15.0]
+    # the default form and sound speed, the latest run at each D/dp (older rows ran slower code)
+    latest = {r["d_over_dp"]: r for r in rows if r["status"] == "ok" and r.get("coefsound", 15.0) == 15.0
+              and r.get("axi_momentum") == "ring"}
+    ok = list(latest.values())
     if len(ok) < 2:
         return None
     x = np.log([r["d_over_dp"] for r in ok])
@@ -81,8 +84,8 @@ def extrapolate(rows, target=50):
             "d_over_dp": target}
 
 
-def costs(rows):
-    return {c: extrapolate([q for q in rows if q["case"] == c]) for c in REFERENCE}
+def costs(rows, target=50):
+    return {c: extrapolate([q for q in rows if q["case"] == c], target) for c in REFERENCE}
 
 
 def main():
@@ -111,11 +114,13 @@ def main():
                    f"areas {[round(v, 2) for v in r['particle_area_range']]}" if r["status"] == "ok" else r["status"])
             print(f"{name} axi D/dp = {n:g} ({r['particles']} particles): {msg}; {r['wall_time_s']:.0f} s",
                   flush=True)
-            write("ladder_axisymmetric", {"reference": REFERENCE, "runs": rows, "cost_at_50": costs(rows)})
+            write("ladder_axisymmetric", {"reference": REFERENCE, "runs": rows, "cost_at_50": costs(rows),
+                                          "cost_at_100": costs(rows, 100)})
     for c, e in costs(rows).items():
         if e:
+            e100 = costs(rows, 100)[c]
             print(f"{c}: wall time ~ (D/dp)^{e['exponent']:.2f}; D/dp = 50 would take about "
-                  f"{e['wall_time_s'] / 3600:.1f} h here")
+                  f"{e['wall_time_s'] / 3600:.1f} h here, D/dp = 100 about {e100['wall_time_s'] / 3600:.1f} h")
 
 
 if __name__ == "__main__":
