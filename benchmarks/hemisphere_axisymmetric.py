@@ -13,7 +13,7 @@ damping, form), so a rerun of one point keeps the others.
 
 Run alone (OpenMP threads spin):
     python benchmarks/hemisphere_axisymmetric.py [--d-over-dp 25,50] [--periods 5]
-        [--tank 1.5] [--damping 1.0] [--form ring] [--amplitude 0.25]
+        [--tank 1.5] [--damping 1.0] [--form ring] [--amplitude 0.25] [--coefsound 15]
 Writes benchmarks/hemisphere_axisymmetric.json.
 """
 from __future__ import annotations
@@ -31,17 +31,18 @@ from _common import ROOT, merge_rows, read, write
 NAME = "hemisphere_axisymmetric"
 
 
-def case_text(tank, damping, form):
+def case_text(tank, damping, form, coefsound=15.0):
     src = (ROOT / "cases" / "sphere.toml").read_text()
     if "[forced_heave]" not in src:
         raise SystemExit("cases/sphere.toml has no [forced_heave] table")
-    keys = f'[forced_heave]\ntank_wavelengths = {tank}\ndamping_wavelengths = {damping}\naxi_momentum = "{form}"'
+    keys = (f'[forced_heave]\ntank_wavelengths = {tank}\ndamping_wavelengths = {damping}\naxi_momentum = "{form}"'
+            f'\ncoefsound = {coefsound}')
     return src.replace("[forced_heave]", keys, 1)
 
 
-def one(d_over_dp, periods, tank, damping, form, workdir, amplitude=0.25):
+def one(d_over_dp, periods, tank, damping, form, workdir, amplitude=0.25, coefsound=15.0):
     case = Path(workdir) / "sphere.toml"   # the name keeps the case's "sphere" in the output
-    case.write_text(case_text(tank, damping, form))
+    case.write_text(case_text(tank, damping, form, coefsound))
     cmd = ["wecpipe", "forced-heave", str(case), "--axisymmetric", "--d-over-dp", f"{d_over_dp:g}",
            "--period", "3.2", "--amplitude", f"{amplitude:g}", "--inviscid", "--periods", str(periods), "--json",
            "--out", str(Path(workdir) / "out")]
@@ -49,7 +50,7 @@ def one(d_over_dp, periods, tank, damping, form, workdir, amplitude=0.25):
     proc = subprocess.run(cmd, capture_output=True, text=True)
     wall = time.perf_counter() - t0
     row = {"d_over_dp": d_over_dp, "amplitude": amplitude, "periods": periods, "tank_wavelengths": tank,
-           "damping_wavelengths": damping, "axi_momentum": form, "command_wall_s": wall}
+           "damping_wavelengths": damping, "axi_momentum": form, "coefsound": coefsound, "command_wall_s": wall}
     if proc.returncode != 0:
         row["status"] = (proc.stderr.strip().splitlines() or ["failed"])[-1]
         return row
@@ -74,14 +75,15 @@ def main(argv=None):
     ap.add_argument("--damping", type=float, default=1.0, help="forced_heave.damping_wavelengths")
     ap.add_argument("--form", default="ring", help="forced_heave.axi_momentum")
     ap.add_argument("--amplitude", type=float, default=0.25, help="heave amplitude [m]")
+    ap.add_argument("--coefsound", type=float, default=15.0, help="forced_heave.coefsound (c0 / sqrt(g d))")
     args = ap.parse_args(argv)
     old = read(NAME)
     rows = list(old.get("runs", []))
     key = lambda r: (r["d_over_dp"], r.get("amplitude", 0.25), r["periods"], r["tank_wavelengths"],
-                     r["damping_wavelengths"], r["axi_momentum"])
+                     r["damping_wavelengths"], r["axi_momentum"], r.get("coefsound", 15.0))
     for n in (float(v) for v in args.d_over_dp.split(",")):
         with tempfile.TemporaryDirectory() as work:
-            row = one(n, args.periods, args.tank, args.damping, args.form, work, args.amplitude)
+            row = one(n, args.periods, args.tank, args.damping, args.form, work, args.amplitude, args.coefsound)
         if row["status"] == "ok":
             print(f"D/dp {n:g} ({row['particles']} particles, {row['command_wall_s']:.0f} s): "
                   f"A33 {row['error_added_mass']:+.1%} per period "
