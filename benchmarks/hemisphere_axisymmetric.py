@@ -9,7 +9,7 @@ about 0.07 m from B33, 0.7 dp at D/dp = 50; the first period is the ramp, the re
 analysed), where
 CASE is cases/sphere.toml with [forced_heave] tank_wavelengths, damping_wavelengths and
 axi_momentum set from the options. Rows merge into the JSON by (D/dp, amplitude, periods, tank,
-damping, form), so a rerun of one point keeps the others.
+damping, form, coefsound), so a rerun of one point keeps the others.
 
 Run alone (OpenMP threads spin):
     python benchmarks/hemisphere_axisymmetric.py [--d-over-dp 25,50] [--periods 5]

@@ -10,8 +10,9 @@ atomically after every point.
 Each row records the form of [AX-2] it ran with (`axi_momentum`; rows written before the
 corrected ring form became the default carry "ring_uncorrected") and the sound-speed factor
 (`coefsound`, c0 = coefsound sqrt(g d); 15 unless given), and a point counts as done only for
-the same periods, form and coefsound. `--coefsound` shows how Cd depends on the artificial
-viscosity, whose kinematic viscosity alpha h c0 / 8 grows with c0 at a fixed alpha and h.
+the same periods, form and coefsound. `--coefsound` shows how Cd depends on the terms that
+scale with h c0 at a fixed alpha and h: the artificial viscosity (a kinematic viscosity of about
+alpha h c0 / 8) and the density diffusion.
 
 Run alone (OpenMP threads spin):
     python benchmarks/ladder_axisymmetric.py [--periods 3] [--points cylinder2:20,25,30 cylinder1:28]
