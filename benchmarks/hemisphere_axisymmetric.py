@@ -7,8 +7,8 @@ Each point is the user's command, run as a subprocess:
 (omega^2 R / g = 0.98; A = 0.25 m: KC = 0.31, and the radiated wave's amplitude at r = 2R is
 about 0.07 m from B33, 0.7 dp at D/dp = 50; the first period is the ramp, the rest are
 analysed), where
-CASE is cases/sphere.toml with [forced_heave] tank_wavelengths, damping_wavelengths and
-axi_momentum set from the options. Rows merge into the JSON by (D/dp, amplitude, periods, tank,
+CASE is cases/sphere.toml with [forced_heave] tank_wavelengths, damping_wavelengths,
+axi_momentum and coefsound set from the options. Rows merge into the JSON by (D/dp, amplitude, periods, tank,
 damping, form, coefsound), so a rerun of one point keeps the others.
 
 Run alone (OpenMP threads spin):
