@@ -803,13 +803,7 @@ private:
                 // faster): no branch on the pair, the mirror signs and the approaching-pair
                 // viscosity as arithmetic, the periodic wrap only in the scalar twin of the loop.
                 // The sums differ from the scalar loop's by their order (roundoff).
-                const double sym_x = p.sym_x, sym_y = p.sym_y;
                 const double* xs = x.data();
-                const double* ys = y.data();
-                const double* zs = z.data();
-                const double* vxs = vx.data();
-                const double* vys = vy.data();
-                const double* vzs = vz.data();
                 const double* rhos = rho.data();
                 const double* pms = pm_;
                 const double* irs = inv_rho_.data();
@@ -821,17 +815,10 @@ private:
                 // mode, blended near the axis (axi_momentum 1) or the area form (2)
                 const double w_ring = axi ? ring_w : 0.0, w_area = axi ? beta : 1.0;
                 auto fluid_pair = [&](std::int64_t e, auto wrap_tag) {
-                    constexpr bool W = decltype(wrap_tag)::value;
-                    const std::int64_t b = e & INDEX_MASK;
-                    const double sx = (e & MIRROR_X) ? -1.0 : 1.0, sy = (e & MIRROR_Y) ? -1.0 : 1.0;
-                    double dx = xa - (1.0 - sx) * sym_x - sx * xs[b];
-                    double dy = ya - (1.0 - sy) * sym_y - sy * ys[b];
-                    double dz = za - zs[b];
-                    if constexpr (W) { dx = grid.wrap(dx, 0); dy = grid.wrap(dy, 1); dz = grid.wrap(dz, 2); }
-                    const double r2 = dx * dx + dy * dy + dz * dz;
-                    const double t = std::max(0.0, 1.0 - 0.5 * std::sqrt(r2) * inv_h);
-                    const double fk = fk_c * t * t * t;
-                    const double vr = (vxa - sx * vxs[b]) * dx + (vya - sy * vys[b]) * dy + (vza - vzs[b]) * dz;
+                    // wrap as a constant, so that the inlined pair_terms has no branch on the pair
+                    const PairTerms q = pair_terms(xa, ya, za, vxa, vya, vza, e, decltype(wrap_tag)::value, inv_h, fk_c);
+                    const std::int64_t b = q.b;
+                    const double dx = q.dx, dz = q.dz, r2 = q.r2, sx = q.sx, fk = q.fk, vr = q.vr;
                     const double mb = pms[b], rhob = rhos[b];
                     const double inv_r2e = 1.0 / (r2 + eta2);
                     const double mu = h * vr * inv_r2e;   // [SPH-3]'s mu_ab
@@ -849,7 +836,7 @@ private:
                     const double sc = -mb * (w_ring * ring + w_area * area + pib) * fk;
                     c.qa = -axf * mb * dx * dx * fk;   // Q_a = sum_b mu_b (r_b - r_a) dW/dr_a over ring pairs
                     c.qz = -axf * mb * dx * dz * fk;   // its z twin (the corrected form's z hoop term)
-                    c.ax = sc * dx; c.ay = sc * dy; c.az = sc * dz;
+                    c.ax = sc * dx; c.ay = sc * q.dy; c.az = sc * dz;
                     return c;
                 };
                 double vm = 0.0, big = 0.0;
