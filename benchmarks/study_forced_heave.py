@@ -56,7 +56,11 @@ extra = ["--periods", args.periods] if args.periods else []
 def run(cmd):
     print("$ " + " ".join(["wecpipe forced-heave"] + cmd[len(base):]), flush=True)
     r = subprocess.run(cmd, check=True, stdout=subprocess.PIPE, text=True)
-    d = json.loads(r.stdout)
+    # the JSON object is the command's last stdout line; anything before it is shown, not parsed
+    lines = [ln for ln in r.stdout.splitlines() if ln.strip()]
+    if len(lines) > 1:
+        print("(stdout before the JSON: " + repr("\n".join(lines[:-1])[:500]) + ")", flush=True)
+    d = json.loads(lines[-1] if lines else "")
     return d["runs"] if "runs" in d else [d]
 
 
