@@ -95,6 +95,30 @@ def test_slow_forced_heave_recovers_hydrostatic_stiffness(tmp_path):
     np.testing.assert_allclose(-fit.b1[0] / 0.03, k33 * w_tank / (w_tank - 0.2), rtol=0.05)
 
 
+def test_run_calls_probe_at_each_output_time():
+    # forced.run(every=, callback=) is what the wave-gauge benchmark uses: the probe must be
+    # called once per multiple of `every` (16 in two periods of 0.8 s at every = 0.1 s) and see
+    # the state of that time: the body particles displaced by the prescribed z(t) (to the time
+    # step, < 1e-3 s, i.e. < 2.4e-4 m at the heave speed a omega = 0.24 m/s)
+    case = parse_case(SECTION.format(period=0.8, periods=2, analysis=1, tank=0.75, damp=0.35), "p.toml")
+    fs = forced.setup(case, dim=2, quarter=True, alpha=0.0)
+    from wecpipe import sph
+    seen = []
+
+    def probe(sim):
+        arr = sim.arrays()
+        body = arr["kind"] == sph.MOVING
+        seen.append((sim.time, float(np.mean(arr["z"][body]))))
+
+    z0 = float(np.mean(fs.particles.pos[fs.particles.kind == sph.MOVING, 2]))
+    forced.run(fs, 2, snapshot=False, every=0.1, callback=probe)
+    t = np.array([s[0] for s in seen])
+    assert len(seen) == 16
+    np.testing.assert_allclose(t, 0.1 * np.arange(1, 17), atol=1e-3)
+    _tt, z, _v = forced.motion_table(fs.omega, fs.amplitude, 2.0)
+    np.testing.assert_allclose([s[1] - z0 for s in seen], np.interp(t, _tt, z), atol=3e-4)
+
+
 @pytest.mark.slow
 def test_quarter_tank_matches_full_tank_3d():
     # the same lattice run as a quarter (two symmetry planes, mirror particles) and as the full

@@ -276,8 +276,10 @@ class ForcedHeaveRun:
     area_range: tuple = (1.0, 1.0)   # axisymmetric: extreme fluid particle areas V/dp^2 seen during the run
 
 
-def run(fs: ForcedHeaveSetup, periods: int, *, progress=None, snapshot=True) -> ForcedHeaveRun:
-    """Run the forced-heave test for `periods` wave periods."""
+def run(fs: ForcedHeaveSetup, periods: int, *, progress=None, snapshot=True, every=None,
+        callback=None) -> ForcedHeaveRun:
+    """Run the forced-heave test for `periods` wave periods; callback(sim) is called whenever
+    the simulated time passes a multiple of `every` (a probe, e.g. wave gauges)."""
     # damping over the outer band of the tank (a square band in 3D), rate 3 omega: a wave
     # crossing the zone (about one period) is attenuated by exp(-3 omega T / 3) ~ e^-6
     inner = fs.half_width - fs.damping_length
@@ -302,7 +304,7 @@ def run(fs: ForcedHeaveSetup, periods: int, *, progress=None, snapshot=True) -> 
         if progress:
             progress(s, rate, eta)
     t0 = _time.perf_counter()
-    stats = sph.run(sim, t_end, progress=monitor)
+    stats = sph.run(sim, t_end, progress=monitor, every=every, callback=callback)
     wall = _time.perf_counter() - t0
     lo_, hi_, _n = sim.area_monitor()
     area = (min(area[0], lo_), max(area[1], hi_))
