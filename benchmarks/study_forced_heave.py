@@ -4,6 +4,11 @@
 (b) Cd of cylinder2 (a = 0.1 m, T = 1.2 s) and cylinder1 (a = 0.045 m, T = 1.5 s) against
     SPEC section 1, with wall time per run and its scaling.
 
+At the end the JSON gets `cost_estimate`: the wall time of cylinder2 at D/dp = 10, 20, 50 and of
+cylinder1 at D/dp = 28 (its coarsest) and 50 in the same dimension, from the measured cost per
+particle-step of the finest cylinder2 run times the particles of the tank rule and the steps
+of [SPH-7] at each D/dp (and the measured exponent of wall time in D/dp where there are two runs).
+
 Runs are the `wecpipe forced-heave` command (so they resume: finished runs are read back), and
 each invocation merges its rows into the JSON (a sphere study and a Cd study can run apart).
 Long: the 3D runs take up to an hour each on 2 cores; --dim 2 gives the (cheaper, 2D-section) study.
@@ -122,5 +127,67 @@ def plot(out, path):
     print(f"wrote {path}")
 
 
-if out is not None:
+def cost_estimate(doc):
+    """Wall time of the Cd runs at finer D/dp, from the measured cost per particle-step (the finest
+    run here) times the particles and steps the tank rule and [SPH-7] give there. Particles: the
+    fluid lattice of the tank (quarter in 3D) scaled by the measured ratio of all particles to
+    fluid; steps: t_end / (CFL h / c0), the sound-speed limit that sets dt in these runs (within
+    0.1 % of the measured step count at D/dp = 7). Also the exponent of the measured wall time in
+    D/dp between the two finest runs, where there are two."""
+    from wecpipe.cases import load_case
+    from wecpipe.freqdomain import wavenumber
+    import math
+    import numpy as np
+    rows2 = doc["cd"].get("cylinder2", [])
+    if not rows2:
+        return {}
+    ref = max(rows2, key=lambda r: r["d_over_dp"])
+    dim = int(doc["dim"])
+
+    def size(name, n):
+        c = load_case(ROOT / "cases" / f"{name}.toml")
+        fh, g = c.forced_heave, c.water.gravity
+        dp = c.body.diameter / n
+        depth = fh.tank_depth or c.water.depth
+        omega = 2 * math.pi / fh.period
+        lam = 2 * math.pi / float(wavenumber(np.array([omega]), depth, g)[0])
+        half = math.ceil((c.body.radius + fh.tank_wavelengths * lam) / dp) * dp
+        fluid = (half / dp) ** (dim - 1) * depth / dp
+        h = math.sqrt(dim) * dp
+        dt = 0.2 * h / (fh.coefsound * math.sqrt(g * depth))
+        periods = int(args.periods) if args.periods else fh.periods
+        return fluid, periods * fh.period / dt
+
+    f_ref, s_ref = size("cylinder2", ref["d_over_dp"])
+    per_fluid = ref["particles"] / f_ref                  # all particles per fluid lattice point
+    cps = ref["wall_time_s"] / (ref["particles"] * ref["steps"])
+    est = {"basis": f"cylinder2 3D at D/dp = {ref['d_over_dp']:g}: {cps:.3g} s per particle-step, "
+                    f"{per_fluid:.3f} particles per fluid lattice point, {ref['steps']} steps (model {s_ref:.0f})",
+           "periods": int(args.periods) if args.periods else None, "runs": []}
+    for name, targets in (("cylinder2", (10, 20, 50)), ("cylinder1", (28, 50))):
+        for n in targets:
+            fl, st = size(name, n)
+            parts = fl * per_fluid
+            est["runs"].append({"case": name, "d_over_dp": n, "particles": parts, "steps": st,
+                                "wall_time_s": cps * parts * st})
+    if len(rows2) >= 2:
+        a, b = sorted(rows2, key=lambda r: r["d_over_dp"])[-2:]
+        est["measured_exponent"] = math.log(b["wall_time_s"] / a["wall_time_s"]) / math.log(b["d_over_dp"] / a["d_over_dp"])
+    for r in est["runs"]:
+        print(f"estimate: {r['case']} {dim}D D/dp = {r['d_over_dp']}: {r['particles']:.3g} particles, "
+              f"{r['steps']:.3g} steps, {r['wall_time_s'] / 3600:.3g} h", flush=True)
+    if "measured_exponent" in est:
+        print(f"measured: wall time ~ (D/dp)^{est['measured_exponent']:.2f} between the two finest cylinder2 runs")
+    return est
+
+
+if out is None:
+    out = read(name_json)
+if out and out.get("cd"):
+    est = cost_estimate(out)
+    if est:
+        out["cost_estimate"] = est
+        doc = {k: v for k, v in out.items() if k != "machine"}
+        write(name_json, doc)
+if out:
     plot(out, HERE / f"{name_json}.png")
