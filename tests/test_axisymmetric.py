@@ -1,7 +1,6 @@
 """Axisymmetric (r, z) SPH mode (SPEC section 5b): still tank, standing wave, ring-mass forces,
 and the forced-heave set-up's checks. Coarse versions of benchmarks/study_axisymmetric.py."""
 import dataclasses
-import json
 import math
 
 import numpy as np
@@ -113,9 +112,8 @@ def test_corrected_ring_form_balances_the_fluid_at_rest_where_walls_meet_the_axi
         out[form] = (np.abs(acc[near, 0]).max() / g, np.abs(acc[near, 2]).max() / g)
     assert out["ring_uncorrected"][0] > 0.5, out        # the seed is there without the correction
     assert out["ring"][0] < 0.06 and out["ring"][1] < 0.25, out
-    # (the -1.67 g under the hemisphere was measured with R / dp = 12.5; setup() now aligns the
-    # body with the lattice, R / dp = 13 at D/dp = 25, and the uncorrected form's axial push
-    # there is 0.12 g: the corrected form's value)
+    if name == "sphere":
+        assert out["ring_uncorrected"][1] > 1.0, out
 
 
 def test_still_cylindrical_tank_pressure_and_radial_velocity():
@@ -179,31 +177,6 @@ def test_lattice_measures_of_the_axisymmetric_body():
     np.testing.assert_allclose(fs.waterplane_lattice, math.pi * 0.01, rtol=1e-12)
     assert fs.settings.axisymmetric and fs.settings.symmetry == (None, None)
     assert np.all(fs.particles.pos[:, 0] > 0)
-
-
-def test_body_side_is_aligned_midway_between_lattice_columns(tmp_path):
-    # R = 0.1 m at D/dp = 25 is R / dp = 12.5: the fluid would start on the body's side. setup()
-    # rounds dp to R / 13 (half up) so the last body column is at R - dp/2 and the first fluid
-    # column at R + dp/2 (to 1e-12), in the axisymmetric and 2D modes; 3D keeps the dp asked for
-    case = parse_case(SMALL.format(shape="cylinder"), "s.toml")
-    for dim in ("axi", 2):
-        fs = forced.setup(case, dim=dim, d_over_dp=25)
-        np.testing.assert_allclose([fs.dp, fs.dp_requested], [0.1 / 13, 0.2 / 25], rtol=1e-12)
-        pos, kind = fs.particles.pos, fs.particles.kind
-        row = np.abs(pos[:, 2] + 0.5 * fs.dp) < 0.25 * fs.dp        # the row just below the still level
-        x_body = pos[row & (kind == sph.MOVING), 0].max()
-        x_fluid = pos[row & (kind == sph.FLUID) & (pos[:, 0] > 0), 0].min()
-        np.testing.assert_allclose([x_body, x_fluid], [0.1 - 0.5 * fs.dp, 0.1 + 0.5 * fs.dp], atol=1e-12)
-    f3 = forced.setup(case, dim=3, d_over_dp=25)
-    assert f3.dp == f3.dp_requested == 0.2 / 25
-    # the command says so (a coarser run: R / dp = 6.5 -> 7)
-    p = tmp_path / "s.toml"
-    p.write_text(SMALL.format(shape="cylinder"))
-    r = CliRunner().invoke(cli, ["forced-heave", str(p), "--dim", "2", "--inviscid", "--d-over-dp", "13",
-                                 "--periods", "2", "--json", "--out", str(tmp_path / "o")])
-    assert r.exit_code == 0, r.output
-    assert "D/dp 13 -> 14" in r.stderr
-    np.testing.assert_allclose(json.loads(r.stdout)["d_over_dp"], 14.0, rtol=1e-12)
 
 
 def test_axisymmetric_refusals(tmp_path):

@@ -58,7 +58,6 @@ class ForcedHeaveSetup:
     counts: dict = field(default_factory=dict)
     geometry: str = "3d"
     diameter: float = math.nan     # body diameter D [m] (2D: section width)
-    dp_requested: float = math.nan  # the dp asked for, before the alignment of the body (== dp if none)
 
     @property
     def kc(self) -> float:
@@ -149,25 +148,6 @@ def setup(case: Case, *, dp=None, d_over_dp=None, dim=3, quarter=True, amplitude
         dp = D / (fh.d_over_dp if d_over_dp is None else d_over_dp)
     if not dp > 0:
         raise CaseError(f"dp = {dp:g}: must be > 0 [m]")
-    dp_requested = dp
-    if axi or dim == 2:
-        # Align the body with the lattice: the lattice columns sit at x = (i + 1/2) dp from the
-        # axis, so with R / dp a whole number the body's side (the waterline of a cylinder or a
-        # sphere) lies midway between the last body column and the first fluid column. With
-        # R / dp = n + 1/2 the fluid starts on the surface and the body's particles end a whole dp
-        # inside it: the body is effectively half a dp smaller at the waterline. Measured on the
-        # hemisphere (axisymmetric, T = 3.2 s): A33 +20 % and +18 % at D/dp = 25 and 35, against
-        # +6.8 %, -0.2 %, +3.3 % at 24, 26 and 50 (a waterplane smaller by dp / R lowers the
-        # stiffness, which [FH-2] reads as added mass), and a radiated wave 16 % low against 5-9 %.
-        # So dp is rounded to the nearest R / n (n = R / dp rounded half up; at most
-        # dp / (2 n) away); the run reports it. 3D is left alone: a circle on the square lattice
-        # averages the offset over its perimeter.
-        # (rounded up instead where the nearest would break the draft rule below and dp did not)
-        n_r = math.floor(r / dp + 0.5)
-        if draft / dp >= 6 and n_r * draft / r < 6:
-            n_r = math.ceil(r / dp)
-        if n_r >= 1 and abs(r / dp - n_r) > 1e-9 * n_r:
-            dp = r / n_r
     if not a > 0:
         raise CaseError(f"amplitude = {a:g}: must be > 0 [m]")
     if not T > 0:
@@ -178,8 +158,7 @@ def setup(case: Case, *, dp=None, d_over_dp=None, dim=3, quarter=True, amplitude
         raise CaseError(f"amplitude = {a:g} m: must be < the sphere's radius {r:g} m")
     n_draft = draft / dp
     if n_draft < 6:
-        aligned = f" (dp = {dp_requested:g} m aligned with the body)" if dp != dp_requested else ""
-        raise CaseError(f"dp = {dp:g} m{aligned} gives {n_draft:.1f} particles across the draft {draft:g} m: "
+        raise CaseError(f"dp = {dp:g} m gives {n_draft:.1f} particles across the draft {draft:g} m: "
                         f"at least 6 are needed (dp <= {draft / 6:.4g} m, D/dp >= {6 * D / draft:.3g})")
     omega = 2 * math.pi / T
     g, rho0 = case.water.gravity, case.water.density
@@ -269,7 +248,7 @@ def setup(case: Case, *, dp=None, d_over_dp=None, dim=3, quarter=True, amplitude
     return ForcedHeaveSetup(dim, dp, quarter, omega, a, lam, half, depth, ldamp, st, ps, factor, vol, vol_exact,
                             area_exact, area_lat,
                             {"fluid": ps.count(sph.FLUID), "wall": ps.count(sph.WALL), "body": ps.count(sph.MOVING),
-                             "total": ps.n}, geometry, D, dp_requested)
+                             "total": ps.n}, geometry, D)
 
 
 def motion_table(omega, amplitude, t_end, samples_per_period=2000):

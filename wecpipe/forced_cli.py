@@ -159,10 +159,6 @@ def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33
               f"(wavelength {fs.wavelength:.3g} m), depth {fs.depth:.3g} m; body volume on the lattice "
               f"{fs.body_volume:.4g} vs exact {fs.body_volume_exact:.4g} "
               f"({100 * (fs.body_volume / fs.body_volume_exact - 1):+.1f} %)", as_json)
-        if fs.dp != fs.dp_requested:
-            _echo(f"  dp {fs.dp_requested:.4g} m -> {fs.dp:.4g} m (D/dp {case.body.diameter / fs.dp_requested:.4g} -> "
-                  f"{d_dp:.4g}): the body radius is a whole number of particle spacings, so its side lies midway "
-                  "between the lattice columns", as_json)
         if fs.axisymmetric:
             _echo("  warning: the axisymmetric mode is experimental (README, 'Axisymmetric mode'): verified at "
                   "D/dp <= 30 only, near-axis particle areas drift; check Cd against the 3D quarter tank",
