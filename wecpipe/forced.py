@@ -58,6 +58,10 @@ class ForcedHeaveSetup:
     counts: dict = field(default_factory=dict)
     geometry: str = "3d"
     diameter: float = math.nan     # body diameter D [m] (2D: section width)
+    # how far the body's surfaces lie from midway between lattice lines, in dp (0: midway,
+    # 0.5: a fluid line on the surface): "side" (R / dp; 2D and axisymmetric), "bottom"
+    # (a cylinder's flat bottom, (depth - draft) / dp); see lattice_offsets()
+    offsets: dict = field(default_factory=dict)
 
     @property
     def kc(self) -> float:
@@ -248,7 +252,32 @@ def setup(case: Case, *, dp=None, d_over_dp=None, dim=3, quarter=True, amplitude
     return ForcedHeaveSetup(dim, dp, quarter, omega, a, lam, half, depth, ldamp, st, ps, factor, vol, vol_exact,
                             area_exact, area_lat,
                             {"fluid": ps.count(sph.FLUID), "wall": ps.count(sph.WALL), "body": ps.count(sph.MOVING),
-                             "total": ps.n}, geometry, D)
+                             "total": ps.n}, geometry, D, lattice_offsets(b.shape, geometry, r, draft, depth, dp))
+
+
+def lattice_offsets(shape, geometry, radius, draft, depth, dp):
+    """Distance of the body's side and flat bottom from midway between lattice lines, in dp.
+
+    The lattice lines sit at x = (i + 1/2) dp from the axis and z = -depth + (j + 1/2) dp. With
+    R / dp whole, the side lies midway between the last body column and the first fluid column;
+    with R / dp = n + 1/2 the fluid starts on it and the body is half a dp small. Measured on the
+    hemisphere (axisymmetric, T = 3.2 s): A33 +20 % and +18 % at D/dp = 25 and 35 (R / dp = 12.5,
+    17.5) against +6.8 %, -0.2 %, +3.3 % at 24, 26, 50 (a waterplane smaller by dp / R lowers the
+    stiffness, which [FH-2] reads as added mass), and a radiated wave 16 % low against 5-9 %. A
+    flat bottom 0.1 dp from a row made cylinder2's axisymmetric run at D/dp = 26 stop (fluid
+    inside the body at the axis). One dp cannot align both in general, so nothing is rounded:
+    the offsets are reported and the command warns. In 3D a circle on the square lattice
+    averages the side's offset over its perimeter, so only the bottom is reported.
+    """
+    def off(v):
+        f = v - math.floor(v)
+        return float(min(f, 1.0 - f))
+    out = {}
+    if geometry != "3d":
+        out["side"] = off(radius / dp)
+    if shape == "cylinder":
+        out["bottom"] = off((depth - draft) / dp)
+    return out
 
 
 def motion_table(omega, amplitude, t_end, samples_per_period=2000):

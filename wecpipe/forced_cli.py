@@ -159,6 +159,12 @@ def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33
               f"(wavelength {fs.wavelength:.3g} m), depth {fs.depth:.3g} m; body volume on the lattice "
               f"{fs.body_volume:.4g} vs exact {fs.body_volume_exact:.4g} "
               f"({100 * (fs.body_volume / fs.body_volume_exact - 1):+.1f} %)", as_json)
+        bad = {k: v for k, v in fs.offsets.items() if v > 0.25}
+        if bad:
+            what = " and ".join(f"its {k} {v:.2f} dp" for k, v in bad.items())
+            _echo(f"  warning: the body is off the lattice: {what} from midway between lattice lines (0 is "
+                  "aligned, 0.5 puts fluid on the surface; R/dp and (depth - draft)/dp whole align them): "
+                  "A33, B33 and Cd carry that offset (README, forced heave, 'Resolution')", as_json)
         if fs.axisymmetric:
             _echo("  warning: the axisymmetric mode is experimental (README, 'Axisymmetric mode'): verified at "
                   "D/dp <= 30 only, near-axis particle areas drift; check Cd against the 3D quarter tank",
@@ -190,6 +196,7 @@ def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33
                "steps": series["steps"], "periods": periods, "analysis_periods": n_analysis,
                "particle_area_range": list(series["area_range"]),
                "body_volume": fs.body_volume, "body_volume_exact": fs.body_volume_exact,
+               "lattice_offsets": fs.offsets,
                "bem_added_mass": a33_bem, "bem_radiation_damping": b33_bem,
                "published_cd": PUBLISHED_CD.get(case.name)}
         if inv_series is not None:
