@@ -98,13 +98,18 @@ def test_slow_forced_heave_recovers_hydrostatic_stiffness(tmp_path):
 def test_lattice_offsets_of_the_body_are_reported(tmp_path):
     # cylinder2 (R = 0.15, draft 0.28, depth 1 m): at D/dp = 25 the side is on a lattice column
     # (R/dp = 12.5: 0.5 dp from midway) and the bottom midway ((1 - 0.28)/dp = 60); at 26 the
-    # side is midway and the bottom 0.4 dp off (62.4); at 50 both are midway. 3D reports the bottom only.
+    # side is midway and the bottom 0.4 dp off (62.4); at 50 both are midway; the still level is
+    # 1/3 dp off at all three (1 m / dp = 83.3, 86.7, 166.7), aligned at D/dp = 30 (100). 3D
+    # reports no side.
     off = forced.lattice_offsets
-    assert off("cylinder", "axi", 0.15, 0.28, 1.0, 0.3 / 25) == pytest.approx({"side": 0.5, "bottom": 0.0}, abs=1e-9)
-    assert off("cylinder", "axi", 0.15, 0.28, 1.0, 0.3 / 26) == pytest.approx({"side": 0.0, "bottom": 0.4}, abs=1e-9)
-    assert off("cylinder", "2d", 0.15, 0.28, 1.0, 0.3 / 50) == pytest.approx({"side": 0.0, "bottom": 0.0}, abs=1e-9)
-    assert off("cylinder", "3d", 0.15, 0.28, 1.0, 0.3 / 25) == pytest.approx({"bottom": 0.0}, abs=1e-9)
-    assert off("sphere", "axi", 2.5, 2.5, 8.0, 0.2) == pytest.approx({"side": 0.5}, abs=1e-9)
+    assert off("cylinder", "axi", 0.15, 0.28, 1.0, 0.3 / 25) == pytest.approx({"side": 0.5, "bottom": 0.0,
+                                                                        "surface": 1 / 3}, abs=1e-9)
+    assert off("cylinder", "axi", 0.15, 0.28, 1.0, 0.3 / 26) == pytest.approx({"side": 0.0, "bottom": 0.4,
+                                                                        "surface": 1 / 3}, abs=1e-9)
+    assert off("cylinder", "2d", 0.15, 0.28, 1.0, 0.3 / 50) == pytest.approx({"side": 0.0, "bottom": 0.0,
+                                                                       "surface": 1 / 3}, abs=1e-9)
+    assert off("cylinder", "3d", 0.15, 0.28, 1.0, 0.3 / 30) == pytest.approx({"bottom": 0.0, "surface": 0.0}, abs=1e-9)
+    assert off("sphere", "axi", 2.5, 2.5, 8.0, 0.2) == pytest.approx({"side": 0.5, "surface": 0.0}, abs=1e-9)
     # setup() carries them and the command warns: the section (R = 0.1 m) at D/dp = 13 has R/dp = 6.5
     case = parse_case(SECTION.format(period=0.8, periods=2, analysis=1, tank=0.75, damp=0.35), "o.toml")
     assert forced.setup(case, dim=2, d_over_dp=13).offsets["side"] == pytest.approx(0.5)

@@ -60,7 +60,8 @@ class ForcedHeaveSetup:
     diameter: float = math.nan     # body diameter D [m] (2D: section width)
     # how far the body's surfaces lie from midway between lattice lines, in dp (0: midway,
     # 0.5: a fluid line on the surface): "side" (R / dp; 2D and axisymmetric), "bottom"
-    # (a cylinder's flat bottom, (depth - draft) / dp); see lattice_offsets()
+    # (a cylinder's flat bottom, (depth - draft) / dp), "surface" (the still level, depth / dp);
+    # see lattice_offsets()
     offsets: dict = field(default_factory=dict)
 
     @property
@@ -267,7 +268,9 @@ def lattice_offsets(shape, geometry, radius, draft, depth, dp):
     flat bottom 0.1 dp from a row made cylinder2's axisymmetric run at D/dp = 26 stop (fluid
     inside the body at the axis). One dp cannot align both in general, so nothing is rounded:
     the offsets are reported and the command warns. In 3D a circle on the square lattice
-    averages the side's offset over its perimeter, so only the bottom is reported.
+    averages the side's offset over its perimeter, so only the bottom is reported. "surface":
+    the fluid column's top, -depth + round(depth / dp) dp, against the still level z = 0 (the
+    body's draft is off by that much; depth / dp whole aligns it).
     """
     def off(v):
         f = v - math.floor(v)
@@ -277,6 +280,7 @@ def lattice_offsets(shape, geometry, radius, draft, depth, dp):
         out["side"] = off(radius / dp)
     if shape == "cylinder":
         out["bottom"] = off((depth - draft) / dp)
+    out["surface"] = off(depth / dp)
     return out
 
 
