@@ -135,9 +135,8 @@ def cost_estimate(doc):
     0.1 % of the measured step count at D/dp = 7). Also the exponent of the measured wall time in
     D/dp between the two finest runs, where there are two."""
     from wecpipe.cases import load_case
-    from wecpipe.freqdomain import wavenumber
+    from wecpipe.forced import tank_size
     import math
-    import numpy as np
     rows2 = doc["cd"].get("cylinder2", [])
     if not rows2:
         return {}
@@ -148,10 +147,7 @@ def cost_estimate(doc):
         c = load_case(ROOT / "cases" / f"{name}.toml")
         fh, g = c.forced_heave, c.water.gravity
         dp = c.body.diameter / n
-        depth = fh.tank_depth or c.water.depth
-        omega = 2 * math.pi / fh.period
-        lam = 2 * math.pi / float(wavenumber(np.array([omega]), depth, g)[0])
-        half = math.ceil((c.body.radius + fh.tank_wavelengths * lam) / dp) * dp
+        depth, _lam, half = tank_size(c, 2 * math.pi / fh.period, dp)
         fluid = (half / dp) ** (dim - 1) * depth / dp
         h = math.sqrt(dim) * dp
         dt = 0.2 * h / (fh.coefsound * math.sqrt(g * depth))

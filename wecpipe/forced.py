@@ -167,13 +167,7 @@ def setup(case: Case, *, dp=None, d_over_dp=None, dim=3, quarter=True, amplitude
                         f"at least 6 are needed (dp <= {draft / 6:.4g} m, D/dp >= {6 * D / draft:.3g})")
     omega = 2 * math.pi / T
     g, rho0 = case.water.gravity, case.water.density
-    depth = fh.tank_depth or case.water.depth
-    if not math.isfinite(depth):
-        lam_deep = 2 * math.pi * g / omega ** 2
-        depth = max(draft + D, lam_deep / 2)
-    k = float(wavenumber(np.array([omega]), depth, g)[0])
-    lam = 2 * math.pi / k
-    half = math.ceil((r + fh.tank_wavelengths * lam) / dp) * dp   # whole particles: the lattice is symmetric about the axis
+    depth, lam, half = tank_size(case, omega, dp)
     ldamp = fh.damping_wavelengths * lam
     n_est = ((1 if quarter else 2) * half / dp) ** (dim - 1) * depth / dp   # fluid lattice points
     if n_est > MAX_PARTICLES:
@@ -254,6 +248,20 @@ def setup(case: Case, *, dp=None, d_over_dp=None, dim=3, quarter=True, amplitude
                             area_exact, area_lat,
                             {"fluid": ps.count(sph.FLUID), "wall": ps.count(sph.WALL), "body": ps.count(sph.MOVING),
                              "total": ps.n}, geometry, D, lattice_offsets(b.shape, geometry, r, draft, depth, dp))
+
+
+def tank_size(case: Case, omega, dp):
+    """The tank rule of the module docstring: (depth, radiated wavelength, half-width) [m] at
+    the forcing frequency omega; the half-width is whole particles (the lattice is symmetric
+    about the axis)."""
+    b, fh, g = case.body, case.forced_heave, case.water.gravity
+    depth = fh.tank_depth or case.water.depth
+    if not math.isfinite(depth):
+        lam_deep = 2 * math.pi * g / omega ** 2
+        depth = max(b.draft + b.diameter, lam_deep / 2)
+    lam = 2 * math.pi / float(wavenumber(np.array([omega]), depth, g)[0])
+    half = math.ceil((b.radius + fh.tank_wavelengths * lam) / dp) * dp
+    return depth, lam, half
 
 
 def lattice_offsets(shape, geometry, radius, draft, depth, dp):
