@@ -109,7 +109,7 @@ def one(d_over_dp, boundary, periods, ref_cache):
     p_in = float(np.trapezoid(-fz[sel] * v[sel], ft[sel]) / (ft[sel][-1] - ft[sel][0]))
     p_bem = 0.5 * b33_bem * (omega * AMPLITUDE) ** 2
     p_wave = float(np.mean(ratio[OUTER]) ** 2 * p_bem)
-    return {"d_over_dp": round(2 * RADIUS / dp, 9), "d_over_dp_requested": d_over_dp, "boundary": boundary, "periods": periods, "dp": dp,
+    return {"d_over_dp": d_over_dp, "boundary": boundary, "periods": periods, "dp": dp,
             "particles": fs.counts["total"], "wall_time_s": wall, "depth": depth,
             "added_mass": co.added_mass, "radiation_damping": co.radiation_damping,
             "bem_added_mass": a33_bem, "bem_radiation_damping": b33_bem,

@@ -51,9 +51,7 @@ def one(name, d_over_dp, periods, alpha=None, form="ring", coefsound=None):
     a33, b33, _fe = coeffs.at(np.array([omega]))
     alpha = case.forced_heave.alpha if alpha is None else alpha
     fs = forced.setup(case, dim="axi", d_over_dp=d_over_dp, alpha=alpha)
-    # d_over_dp is the run's (setup() aligns the body: R / dp whole), the one asked for beside it
-    row = {"case": name, "d_over_dp": case.body.diameter / fs.dp, "d_over_dp_requested": d_over_dp,
-           "axi_momentum": form, "coefsound": fh.coefsound, "dp": fs.dp,
+    row = {"case": name, "d_over_dp": d_over_dp, "axi_momentum": form, "coefsound": fh.coefsound, "dp": fs.dp,
            "alpha": alpha,
            "particles": fs.counts["total"],
            "fluid_particles": fs.counts["fluid"], "periods": periods, "amplitude": fs.amplitude,
@@ -104,8 +102,7 @@ def main():
     for r in rows:
         r.setdefault("axi_momentum", "ring_uncorrected")   # written before the corrected form
         r.setdefault("coefsound", 15.0)                    # written before --coefsound
-    done = {(r["case"], r.get("d_over_dp_requested", r["d_over_dp"]), r["periods"], r["axi_momentum"], r["coefsound"])
-            for r in rows}
+    done = {(r["case"], r["d_over_dp"], r["periods"], r["axi_momentum"], r["coefsound"]) for r in rows}
     for spec in args.points:
         name, ns = spec.split(":")
         for n in (float(v) for v in ns.split(",")):
