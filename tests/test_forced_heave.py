@@ -145,6 +145,69 @@ def test_run_calls_probe_at_each_output_time():
     np.testing.assert_allclose([s[1] - z0 for s in seen], np.interp(t, _tt, z), atol=3e-4)
 
 
+def test_interrupted_run_resumes_from_its_checkpoint():
+    # forced.run hands its state to checkpoint() (here after every 50-step chunk) and takes it
+    # back through resume=: the run stopped by Ctrl-C at its 20th checkpoint and continued must
+    # give the uninterrupted run's force history. The solver carries nothing else between steps
+    # (the time step is recomputed from the state), so the only difference is the summation order
+    # after the re-sort: round-off, measured 1.5e-11 of the peak force over two periods; 1e-8 is
+    # far above that and far below any physical change (one time step shifts the force by ~1e-3).
+    case = parse_case(SECTION.format(period=0.8, periods=2, analysis=1, tank=0.75, damp=0.35), "c.toml")
+    fs = forced.setup(case, dim=2, quarter=True, alpha=0.01)
+    full = forced.run(fs, 2, snapshot=False)
+    saved = []
+
+    def checkpoint(state):
+        saved.append(state)
+        if len(saved) == 20:
+            raise KeyboardInterrupt
+
+    part = forced.run(fs, 2, snapshot=False, checkpoint=checkpoint, checkpoint_every=0.0)
+    assert part.interrupted and len(saved) == 21 and 0 < saved[-1]["time"] < full.time[-1] / 2
+    rest = forced.run(fs, 2, snapshot=False, resume=saved[-1])
+    assert not rest.interrupted and rest.steps == full.steps
+    np.testing.assert_allclose(rest.time, full.time, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(rest.force, full.force, rtol=0, atol=1e-8 * np.max(np.abs(full.force)))
+    with pytest.raises(ValueError, match="particles"):
+        forced.run(forced.setup(case, dim=2, quarter=True, d_over_dp=12), 2, resume=saved[-1])
+
+
+def test_forced_heave_command_continues_after_ctrl_c(tmp_path, monkeypatch):
+    # the command saves a checkpoint beside its results; Ctrl-C (raised here in the 10th save)
+    # exits 130 with the state on disk and no result file; the same command continues from the
+    # checkpoint, gives the uninterrupted command's coefficients (to round-off, see above; 1e-8)
+    # and removes the checkpoint once the run's file is written
+    from wecpipe import forced_cli
+    args = ["forced-heave", str(section(tmp_path, periods=2, analysis=1)), "--dim", "2", "--inviscid", "--json"]
+    ref = CliRunner().invoke(cli, args + ["--out", str(tmp_path / "ref")])
+    assert ref.exit_code == 0, ref.output
+    out = tmp_path / "o"
+    save = forced_cli._save_checkpoint
+    calls = []
+
+    def stopping_save(path, key, state):
+        save(path, key, state)
+        calls.append(state["time"])
+        if len(calls) == 10:
+            raise KeyboardInterrupt
+    monkeypatch.setattr(forced_cli, "CHECKPOINT_EVERY", 0.0)
+    monkeypatch.setattr(forced_cli, "_save_checkpoint", stopping_save)
+    r = CliRunner().invoke(cli, args + ["--out", str(out)])
+    assert r.exit_code == 130, r.output
+    ckpt = out / ".section2d_fh_2d_dodp10_q_inviscid.checkpoint.h5"
+    assert ckpt.exists() and "the same command continues" in r.stderr
+    assert not (out / "section2d_fh_2d_dodp10_q_inviscid.h5").exists()
+    monkeypatch.setattr(forced_cli, "_save_checkpoint", save)
+    r2 = CliRunner().invoke(cli, args + ["--out", str(out)])
+    assert r2.exit_code == 0, r2.output
+    assert f"continuing from the checkpoint at t = {calls[-1]:.4g} s" in r2.stderr
+    assert not ckpt.exists() and (out / "section2d_fh_2d_dodp10_q_inviscid.h5").exists()
+    a, b = json.loads(ref.stdout), json.loads(r2.stdout)
+    for k in ("added_mass", "radiation_damping"):
+        np.testing.assert_allclose(b[k], a[k], rtol=1e-8)
+    assert b["steps"] == a["steps"]
+
+
 @pytest.mark.slow
 def test_quarter_tank_matches_full_tank_3d():
     # the same lattice run as a quarter (two symmetry planes, mirror particles) and as the full

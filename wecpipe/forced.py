@@ -317,10 +317,21 @@ class ForcedHeaveRun:
     area_range: tuple = (1.0, 1.0)   # axisymmetric: extreme fluid particle areas V/dp^2 seen during the run
 
 
+STATE_FIELDS = ("x", "y", "z", "vx", "vy", "vz", "rho")
+
+
 def run(fs: ForcedHeaveSetup, periods: int, *, progress=None, snapshot=True, every=None,
-        callback=None) -> ForcedHeaveRun:
+        callback=None, resume=None, checkpoint=None, checkpoint_every=600.0) -> ForcedHeaveRun:
     """Run the forced-heave test for `periods` wave periods; callback(sim) is called whenever
-    the simulated time passes a multiple of `every` (a probe, e.g. wave gauges)."""
+    the simulated time passes a multiple of `every` (a probe, e.g. wave gauges).
+
+    Checkpoints: checkpoint(state) is called about every `checkpoint_every` seconds of wall
+    time and once more when the run is interrupted (Ctrl-C), with `state` a dict of numpy
+    arrays and numbers (particle fields in id order, time, steps, the force history so far,
+    wall time, area range); run(..., resume=state) continues from it. The particle state
+    between two steps is all the solver carries (the time step is recomputed from it), so a
+    resumed run follows the uninterrupted one to round-off (summation order after the re-sort).
+    """
     # damping over the outer band of the tank (a square band in 3D), rate 3 omega: a wave
     # crossing the zone (about one period) is attenuated by exp(-3 omega T / 3) ~ e^-6
     inner = fs.half_width - fs.damping_length
@@ -337,6 +348,31 @@ def run(fs: ForcedHeaveSetup, periods: int, *, progress=None, snapshot=True, eve
     zeros = np.zeros_like(t)
     sim.set_motion(0, t, zeros, zeros, z, zeros, zeros, v, [0.0, 0.0, 0.0])
     area = [math.inf, -math.inf]
+    prev_t, prev_f, prev_wall = np.zeros(0), np.zeros(0), 0.0
+    if resume is not None:
+        if len(resume["x"]) != fs.particles.n:
+            raise ValueError(f"resume: the state has {len(resume['x'])} particles, this setup {fs.particles.n}")
+        sim.restore(*(np.asarray(resume[k], dtype=float) for k in STATE_FIELDS), float(resume["time"]),
+                    int(resume["steps"]))
+        prev_t, prev_f = np.asarray(resume["force_time"], float), np.asarray(resume["force"], float)
+        prev_wall = float(resume["wall_time"])
+        area = [float(resume["area_range"][0]), float(resume["area_range"][1])]
+    t0 = _time.perf_counter()
+
+    def history(s):
+        bf = s.body_forces(0)
+        return (np.concatenate([prev_t, np.asarray(bf["time"])]),
+                np.concatenate([prev_f, np.asarray(bf["fz"]) * fs.symmetry_factor]))
+
+    def state(s):
+        arr = s.arrays()
+        order = np.argsort(arr["id"])
+        ft, ff = history(s)
+        lo_, hi_, _n = s.area_monitor()
+        return {**{k: np.asarray(arr[k])[order] for k in STATE_FIELDS}, "time": s.time, "steps": s.steps,
+                "force_time": ft, "force": ff, "wall_time": prev_wall + _time.perf_counter() - t0,
+                "area_range": (min(area[0], lo_), max(area[1], hi_))}
+    last_ckpt = [_time.perf_counter()]
 
     def monitor(s, rate, eta):
         # SPEC section 5b: the particle area drifts as 1/r; tracked about once a second
@@ -344,20 +380,23 @@ def run(fs: ForcedHeaveSetup, periods: int, *, progress=None, snapshot=True, eve
         area[0], area[1] = min(area[0], lo_), max(area[1], hi_)
         if progress:
             progress(s, rate, eta)
-    t0 = _time.perf_counter()
-    stats = sph.run(sim, t_end, progress=monitor, every=every, callback=callback)
-    wall = _time.perf_counter() - t0
+        if checkpoint is not None and _time.perf_counter() - last_ckpt[0] >= checkpoint_every:
+            checkpoint(state(s))
+            last_ckpt[0] = _time.perf_counter()
+    stats = sph.run(sim, t_end, progress=monitor, every=every, callback=callback,
+                    report_every=min(1.0, checkpoint_every) if checkpoint is not None else 1.0)
+    if stats.interrupted and checkpoint is not None:
+        checkpoint(state(sim))
+    wall = prev_wall + _time.perf_counter() - t0
     lo_, hi_, _n = sim.area_monitor()
     area = (min(area[0], lo_), max(area[1], hi_))
-    bf = sim.body_forces(0)
-    tt = np.asarray(bf["time"])
-    fz = np.asarray(bf["fz"]) * fs.symmetry_factor
+    tt, fz = history(sim)
     snap = None
     if snapshot:
         arr = sim.arrays()
         arr["vorticity"] = sim.vorticity()
         snap = arr
-    return ForcedHeaveRun(fs, tt, fz, np.interp(tt, t, z), np.interp(tt, t, v), wall, stats.steps, snap,
+    return ForcedHeaveRun(fs, tt, fz, np.interp(tt, t, z), np.interp(tt, t, v), wall, sim.steps, snap,
                           stats.interrupted, area)
 
 

@@ -3,6 +3,9 @@
 Each SPH run is written to its own HDF5 file when it finishes (atomically); a
 repeated command (a sweep interrupted by Ctrl-C, say) reads the finished runs
 back instead of repeating them, keyed by the case hash and the run settings.
+A run in progress saves its state to a checkpoint file beside it (OUT/.NAME.checkpoint.h5,
+atomically, every CHECKPOINT_EVERY seconds and on Ctrl-C); the repeated command
+continues an unfinished run from there. The checkpoint goes once the run's file is written.
 """
 from __future__ import annotations
 
@@ -20,6 +23,41 @@ from .errors import InputError, SimulationError
 
 # published values of SPEC section 1 (for plots and the note, not used in any computation)
 PUBLISHED_CD = {"sphere": 0.78, "cylinder1": 1.65, "cylinder2": 1.50}
+CHECKPOINT_EVERY = 600.0   # s of wall time between checkpoints: a crash loses at most ten minutes
+
+
+def _checkpoint_path(path):
+    return path.with_name(f".{path.stem}.checkpoint.h5")
+
+
+def _save_checkpoint(path, key, state):
+    """Write a forced.run state atomically (temporary file, then rename)."""
+    import h5py
+    with io.atomic_path(path) as tmp:
+        with h5py.File(tmp, "w") as f:
+            f.attrs["run_key"] = key
+            for k in ("time", "steps", "wall_time"):
+                f.attrs[k] = state[k]
+            f.attrs["area_range"] = np.asarray(state["area_range"], float)
+            for k in forced.STATE_FIELDS + ("force_time", "force"):
+                f.create_dataset(k, data=np.asarray(state[k]))
+
+
+def _load_checkpoint(path, key):
+    """The state saved for this run key, or None (no file, another run's, or unreadable)."""
+    import h5py
+    if not path.exists():
+        return None
+    try:
+        with h5py.File(path, "r") as f:
+            if f.attrs.get("run_key") != key:
+                return None
+            st = {k: f[k][:] for k in forced.STATE_FIELDS + ("force_time", "force")}
+            st.update(time=float(f.attrs["time"]), steps=int(f.attrs["steps"]),
+                      wall_time=float(f.attrs["wall_time"]), area_range=tuple(f.attrs["area_range"]))
+            return st
+    except (OSError, KeyError):
+        return None
 
 
 def _floats(text, option):
@@ -79,14 +117,24 @@ def _one_run(case, fs, alpha, periods, out, tag, as_json, verbose):
                    err=True, nl=False)
     import dataclasses
     fs_run = dataclasses.replace(fs, settings=dataclasses.replace(fs.settings, alpha=alpha))
+    ckpt = _checkpoint_path(path) if path is not None else None
+    resume = _load_checkpoint(ckpt, key) if ckpt is not None else None
+    if resume is not None:
+        _echo(f"  {tag}: continuing from the checkpoint at t = {resume['time']:.4g} s ({ckpt})", as_json)
+    saver = (lambda st: _save_checkpoint(ckpt, key, st)) if ckpt is not None else None
     try:
-        r = forced.run(fs_run, periods, progress=progress)
+        r = forced.run(fs_run, periods, progress=progress, resume=resume, checkpoint=saver,
+                       checkpoint_every=CHECKPOINT_EVERY)
     except RuntimeError as exc:
         click.echo("", err=True)
-        raise SimulationError(f"{tag}: {exc}; nothing was written for this run"
+        kept = f"; the last checkpoint stays in {ckpt}" if ckpt is not None and ckpt.exists() else ""
+        raise SimulationError(f"{tag}: {exc}; no result was written for this run{kept}"
                               + (" (earlier runs of a sweep stay)" if out else "")) from None
     click.echo("", err=True)
     if r.interrupted:
+        if ckpt is not None:
+            _echo(f"  {tag}: stopped at t = {r.time[-1] if len(r.time) else 0.0:.4g} s; the state is saved in {ckpt} "
+                  "and the same command continues from it", as_json)
         raise KeyboardInterrupt
     series = {"time": r.time, "force": r.force, "heave": r.heave, "velocity": r.velocity,
               "wall_time": r.wall_time, "steps": r.steps, "area_range": tuple(r.area_range)}
@@ -241,6 +289,7 @@ def _write_run(case, fs, series, snap, co, fit, alpha, periods, n_analysis, row,
                   units={"time": "s", "force": "N", "heave": "m", "velocity": "m/s"},
                   meta={"dim": fs.dim, "geometry": fs.geometry, "dp": fs.dp, "particles": fs.counts["total"],
                         "alpha": alpha})
+    _checkpoint_path(path).unlink(missing_ok=True)   # the run is on disk: its checkpoint has served
     _echo(f"wrote {path}", as_json)
     t = series["time"]
     w = fs.omega

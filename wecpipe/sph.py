@@ -267,9 +267,10 @@ class RunStats:
     interrupted: bool = False
 
 
-def run(sim, t_end, *, every=None, callback=None, progress=None, chunk_steps=50):
+def run(sim, t_end, *, every=None, callback=None, progress=None, chunk_steps=50, report_every=1.0):
     """Advance `sim` to t_end, calling callback(sim) whenever simulated time passes a
-    multiple of `every` and progress(sim, steps_per_s, eta_s) about once a second.
+    multiple of `every` and progress(sim, steps_per_s, eta_s) about every `report_every`
+    seconds of wall time (after each chunk when 0).
 
     Steps are taken in chunks inside C++ (GIL released). A KeyboardInterrupt stops the
     loop cleanly after the current chunk (stats.interrupted = True); whatever the
@@ -287,7 +288,7 @@ def run(sim, t_end, *, every=None, callback=None, progress=None, chunk_steps=50)
             while sim.time < target - 1e-12:
                 sim.run_until(target, chunk_steps)
                 now = _time.perf_counter()
-                if progress and now - last_report > 1.0:
+                if progress and now - last_report >= report_every:
                     rate = (sim.steps - steps0) / max(now - t0, 1e-9)
                     sim_rate = sim.time / max(now - t0, 1e-9)
                     eta = (t_end - sim.time) / sim_rate if sim_rate > 0 else math.inf
