@@ -46,13 +46,15 @@ GAUGES = np.array([3.0, 3.75, 5.0, 6.25, 7.5, 10.0])
 OUTER = GAUGES >= 7.5
 
 
-def capytaine_reference(depth, rho, g):
-    """A33, B33 and the complex radiated elevation at GAUGES per unit heave displacement."""
+def capytaine_reference(case, depth):
+    """A33, B33 and the complex radiated elevation at GAUGES per unit heave displacement, on the
+    mesh wecpipe's BEM uses for the case (hydro.body_mesh), solved at the tank's depth."""
     import capytaine as cpt
+    from wecpipe import hydro
     cpt.set_logging("WARNING")
-    mesh = cpt.mesh_sphere(radius=RADIUS, center=(0, 0, 0), resolution=(40, 80)).immersed_part()
-    body = cpt.FloatingBody(mesh=mesh, lid_mesh=mesh.generate_lid(z=-0.01),
-                            dofs=cpt.rigid_body_dofs(only=["Heave"]))
+    rho, g = case.water.density, case.water.gravity
+    mesh, lid = hydro.body_mesh(case)
+    body = cpt.FloatingBody(mesh=mesh, lid_mesh=lid, dofs=cpt.rigid_body_dofs(only=["Heave"]))
     omega = 2 * math.pi / PERIOD
     solver = cpt.BEMSolver()
     res = solver.solve(cpt.RadiationProblem(body=body, omega=omega, radiating_dof="Heave", water_depth=depth,
@@ -71,15 +73,21 @@ def first_harmonic(t, y, omega, t0, t1):
     return float(math.hypot(c[1], c[2]))
 
 
+def the_case():
+    return cases.parse_case(case_text(1.5, 1.0, "ring"), "sphere.toml")
+
+
+def reference(ref_cache, depth):
+    key = round(depth, 9)
+    if key not in ref_cache:
+        ref_cache[key] = capytaine_reference(the_case(), depth)
+    return ref_cache[key]
+
+
 def one(d_over_dp, boundary, periods, ref_cache):
-    case = cases.parse_case(case_text(1.5, 1.0, "ring"), "sphere.toml")
+    case = the_case()
     fs = forced.setup(case, d_over_dp=d_over_dp, dim="axi", amplitude=AMPLITUDE, period=PERIOD, alpha=0.0,
                       boundary=boundary)
-    rho, g = case.water.density, case.water.gravity
-    key = round(fs.depth, 9)
-    if key not in ref_cache:
-        ref_cache[key] = capytaine_reference(fs.depth, rho, g)
-    a33_bem, b33_bem, eta_bem = ref_cache[key]
     dp, depth = fs.dp, fs.depth
     times, etas = [], []
 
@@ -103,27 +111,36 @@ def one(d_over_dp, boundary, periods, ref_cache):
     t1 = periods * PERIOD
     t_an = t1 - n_an * PERIOD
     amp = np.array([first_harmonic(t, eta[:, j], omega, t_an, t1) for j in range(len(GAUGES))])
-    ratio = amp / (AMPLITUDE * np.abs(eta_bem))
     ft, fz, v = run.time, run.force, run.velocity
     sel = ft > t_an - 1e-9
     p_in = float(np.trapezoid(-fz[sel] * v[sel], ft[sel]) / (ft[sel][-1] - ft[sel][0]))
+    raw = {"d_over_dp": d_over_dp, "boundary": boundary, "periods": periods, "dp": dp,
+           "particles": fs.counts["total"], "wall_time_s": wall, "depth": depth,
+           "added_mass": co.added_mass, "radiation_damping": co.radiation_damping,
+           "gauges_m": GAUGES.tolist(), "eta_over_a": (amp / AMPLITUDE).tolist(), "power_in_w": p_in}
+    return against_bem(raw, reference(ref_cache, depth))
+
+
+def against_bem(row, ref):
+    """The row's SPH figures (A33, B33, eta/a, P_in) against the Capytaine reference ref."""
+    a33_bem, b33_bem, eta_bem = ref
+    omega = 2 * math.pi / PERIOD
+    ratio = np.asarray(row["eta_over_a"]) / np.abs(eta_bem)
     p_bem = 0.5 * b33_bem * (omega * AMPLITUDE) ** 2
     p_wave = float(np.mean(ratio[OUTER]) ** 2 * p_bem)
-    return {"d_over_dp": d_over_dp, "boundary": boundary, "periods": periods, "dp": dp,
-            "particles": fs.counts["total"], "wall_time_s": wall, "depth": depth,
-            "added_mass": co.added_mass, "radiation_damping": co.radiation_damping,
-            "bem_added_mass": a33_bem, "bem_radiation_damping": b33_bem,
-            "error_added_mass": co.added_mass / a33_bem - 1, "error_radiation_damping": co.radiation_damping / b33_bem - 1,
-            "gauges_m": GAUGES.tolist(), "eta_over_a": (amp / AMPLITUDE).tolist(),
+    p_in = row["power_in_w"]
+    return {**row, "bem_added_mass": a33_bem, "bem_radiation_damping": b33_bem,
+            "error_added_mass": row["added_mass"] / a33_bem - 1,
+            "error_radiation_damping": row["radiation_damping"] / b33_bem - 1,
             "eta_over_a_bem": np.abs(eta_bem).tolist(), "eta_error": (ratio - 1).tolist(),
-            "power_in_w": p_in, "power_wave_w": p_wave, "power_bem_w": p_bem,
+            "power_wave_w": p_wave, "power_bem_w": p_bem,
             "power_in_over_bem": p_in / p_bem, "power_wave_over_bem": p_wave / p_bem,
             "power_lost_over_bem": (p_in - p_wave) / p_bem}
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--d-over-dp", default="25,35,50")
+    ap.add_argument("--d-over-dp", default="25,35,50", help="comma-separated; empty: only re-reference the rows")
     ap.add_argument("--boundary", default="mdbc", help="mdbc, dbc or both (mdbc,dbc)")
     ap.add_argument("--periods", type=int, default=5)
     args = ap.parse_args(argv)
@@ -132,8 +149,10 @@ def main(argv=None):
     rows = list(read(NAME).get("runs", []))
     key = lambda r: (r["d_over_dp"], r["boundary"], r["periods"])
     ref_cache = {}
+    # every row against the same reference: the current Capytaine solve of the case's own mesh
+    rows = [against_bem(r, reference(ref_cache, r["depth"])) for r in rows]
     for boundary in args.boundary.split(","):
-        for n in (float(v) for v in args.d_over_dp.split(",")):
+        for n in (float(v) for v in args.d_over_dp.split(",") if v.strip()):
             row = one(n, boundary, args.periods, ref_cache)
             print(f"D/dp {n:g} {boundary} ({row['particles']} particles, {row['wall_time_s']:.0f} s): "
                   f"B33 {row['error_radiation_damping']:+.1%}, A33 {row['error_added_mass']:+.1%}; wave at r = "
@@ -148,6 +167,12 @@ def main(argv=None):
                                  "T = 3.2 s, a = 0.25 m): power put in by the body against the power carried by the "
                                  "radiated wave (gauges at 7.5 and 10 m), both over Capytaine's 1/2 B33 omega^2 a^2",
                          "runs": rows})
+    if not args.d_over_dp.strip():
+        write(NAME, {**read(NAME), "runs": rows})
+        for r in rows:
+            print(f"D/dp {r['d_over_dp']:g} {r['boundary']}: B33 {r['error_radiation_damping']:+.1%}, "
+                  f"A33 {r['error_added_mass']:+.1%}; P_in / P_BEM = {r['power_in_over_bem']:.2f}, "
+                  f"P_wave / P_BEM = {r['power_wave_over_bem']:.2f}")
 
 
 if __name__ == "__main__":

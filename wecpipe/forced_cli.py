@@ -211,7 +211,7 @@ def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33
         if bad:
             what = " and ".join(f"its {k} {v:.2f} dp" for k, v in bad.items())
             _echo(f"  warning: the body is off the lattice: {what} from midway between lattice lines (0 is "
-                  "aligned, 0.5 puts fluid on the surface; R/dp and (depth - draft)/dp whole align them): "
+                  "aligned, 0.5 puts fluid on the surface; whole R/dp, (depth - draft)/dp and depth/dp align them): "
                   "A33, B33 and Cd carry that offset (README, forced heave, 'Resolution')", as_json)
         if fs.axisymmetric:
             _echo("  warning: the axisymmetric mode is experimental (README, 'Axisymmetric mode'): verified at "

@@ -96,7 +96,7 @@ class HydroCoefficients:
 def body_mesh(case: Case):
     """Immersed Capytaine mesh (and lid) of the case body; panel size from [bem].
 
-    Returns (mesh, lid or None, panel counts dict).
+    Returns (mesh, lid or None).
     """
     import capytaine as cpt
     b = case.body
