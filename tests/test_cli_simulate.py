@@ -116,3 +116,22 @@ def test_interrupted_run_keeps_its_data_and_resumes(tmp_path, monkeypatch):
     # resuming a finished run is refused
     r = CliRunner().invoke(cli, ["simulate", str(case), "--out", str(tmp_path / "o"), "-q", "--resume"])
     assert r.exit_code == 2 and "finished run" in r.stderr
+
+
+def test_atomic_writes_leave_nothing_behind_and_take_the_usual_mode(tmp_path):
+    # io.atomic_path renames a temporary file over the target: on an error the target is
+    # untouched and no temporary stays; on success the file has a new file's mode
+    # (0666 less the umask), not mkstemp's private 0600
+    import os
+    from wecpipe import io
+    target = tmp_path / "r.json"
+    io.write_json(target, {"a": 1})
+    umask = os.umask(0o022)
+    os.umask(umask)
+    assert (target.stat().st_mode & 0o777) == 0o666 & ~umask
+    with pytest.raises(RuntimeError):
+        with io.atomic_path(target) as tmp:
+            tmp.write_text("half")
+            raise RuntimeError("crash")
+    assert json.loads(target.read_text()) == {"a": 1}
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["r.json"]
