@@ -90,6 +90,7 @@ PYBIND11_MODULE(_core, m) {
         .def_readwrite("reuse_lists", &Params::reuse_lists)
         .def_readwrite("list_skin", &Params::list_skin)
         .def_readwrite("axi_momentum", &Params::axi_momentum)
+        .def_readwrite("wall_force", &Params::wall_force)
         .def("set_domain", [](Params& p, std::array<double, 3> lo, std::array<double, 3> hi, std::array<bool, 3> per) {
             for (int d = 0; d < 3; ++d) { p.lo[d] = lo[d]; p.hi[d] = hi[d]; p.periodic[d] = per[d]; }
         });

@@ -268,3 +268,77 @@ def test_oversized_tank_is_refused_before_allocation():
     case = load_case(Path(__file__).resolve().parents[1] / "cases" / "sphere.toml")
     with pytest.raises(CaseError, match="reduce forced_heave.tank_wavelengths"):
         forced.setup(case, dim=3, d_over_dp=20)
+
+
+CIRCLE = """
+name = "circle2d"
+[body]
+shape = "sphere"
+diameter = 5.0
+[water]
+depth = 8.0
+[forced_heave]
+amplitude = 0.25
+period = 3.2
+d_over_dp = 16
+alpha = 0.0
+periods = 6
+analysis_periods = 3
+tank_wavelengths = 1.5
+damping_wavelengths = 1.0
+wall_force = "{wall_force}"
+"""
+
+
+def _radiated_over_input_power(wall_force):
+    # inviscid heave of the half-immersed circle R = 2.5 m at T = 3.2 s (K R = 0.98), D/dp = 16:
+    # P_in = <-F v> against the energy flux of the two radiated waves, 2 x 1/2 rho g |eta_1|^2 c_g,
+    # |eta_1| the first harmonic of the surface (water column from the particle areas) at
+    # x = 5-8 m, past the evanescent modes and before the damping zone (at 9.5 m)
+    from wecpipe import sph
+    from wecpipe.freqdomain import wavenumber
+    case = parse_case(CIRCLE.format(wall_force=wall_force), "circle2d.toml")
+    fs = forced.setup(case, dim=2, quarter=True)
+    gauges = np.array([5.0, 6.0, 7.0, 8.0])
+    assert gauges[-1] < fs.half_width - fs.damping_length - 1.0
+    times, etas = [], []
+
+    def gauge(sim):
+        arr = sim.arrays()
+        fl = arr["kind"] == sph.FLUID
+        s = 1.5 * fs.dp
+        w = np.exp(-0.5 * ((arr["x"][fl][None, :] - gauges[:, None]) / s) ** 2) / (math.sqrt(2 * math.pi) * s)
+        times.append(sim.time)
+        etas.append(w @ (arr["mass"][fl] / arr["rho"][fl]) - fs.depth)
+    period = 3.2
+    run = forced.run(fs, 6, snapshot=False, every=period / 32, callback=gauge)
+    t, eta = np.array(times), np.array(etas)
+    sel = t > 3 * period - 1e-9
+    m = np.stack([np.ones(sel.sum()), np.sin(fs.omega * t[sel]), np.cos(fs.omega * t[sel])], axis=1)
+    c = np.linalg.lstsq(m, eta[sel], rcond=None)[0]
+    amp = np.hypot(c[1], c[2])
+    k = float(wavenumber(np.array([fs.omega]), fs.depth, 9.81)[0])
+    cg = 0.5 * fs.omega / k * (1 + 2 * k * fs.depth / math.sinh(2 * k * fs.depth))
+    p_wave = np.mean(1000.0 * 9.81 * amp ** 2 * cg)
+    ft = run.time > 3 * period - 1e-9
+    p_in = np.trapezoid(-run.force[ft] * run.velocity[ft], run.time[ft]) / (run.time[ft][-1] - run.time[ft][0])
+    _fit, co = forced.analyse(run, case, 3)
+    return p_wave / p_in, co.radiation_damping
+
+
+def test_wall_force_along_the_normal_removes_the_rough_wall_loss():
+    # Energy: an inviscid body's mean input power leaves as radiated waves. With the pressure
+    # force of the walls along the pair lines (DualSPHysics' form, the default) the body's rough
+    # wall of particles takes a friction that the force counts as damping: P_wave / P_in measured
+    # 0.63 here, 0.57 in the benchmark's tank (depth 7.994 m instead of 8) and 0.62 at D/dp = 26
+    # (benchmarks/energy_budget_2d.json), so below 0.75. Along the wall normal
+    # (wall_force = "normal"; a circle's ghost offsets are its normals) part or all of that loss
+    # goes, but at this resolution how much moves with the tank's wall rows: 0.75 here, 1.04 in
+    # the benchmark's tank, 0.86 at D/dp 26; B33 from the force is 15 % and 50 % below the pair
+    # form's. So the test asks only for the direction, with margins below the smallest measured
+    # effect: the ratio up by 0.05 (measured 0.125), B33 down by 10 % (measured 15 %).
+    ratio_pair, b33_pair = _radiated_over_input_power("pair")
+    ratio_normal, b33_normal = _radiated_over_input_power("normal")
+    assert ratio_pair < 0.75
+    assert ratio_normal > ratio_pair + 0.05
+    assert b33_pair > 1.1 * b33_normal

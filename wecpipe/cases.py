@@ -123,7 +123,10 @@ class ForcedHeave:
     tank_depth [m] (0: the water depth, or max(draft + D, wavelength/2) in deep water),
     coefsound (c0 = coefsound sqrt(g depth)), boundary ("mdbc" or "dbc"), axi_momentum (the
     axisymmetric mode's form of [AX-2]: "ring", the corrected ring form and default;
-    "ring_uncorrected", "blend" or "area", see sph.SolverSettings and README).
+    "ring_uncorrected", "blend" or "area", see sph.SolverSettings and README), wall_force (mDBC:
+    "normal", the pressure force of a wall on the fluid along the wall's normal, or "pair",
+    along the pair lines as DualSPHysics, the default; "normal" is experimental, see
+    sph.SolverSettings and README, "Wall force").
     """
     amplitude: float
     period: float
@@ -137,6 +140,7 @@ class ForcedHeave:
     coefsound: float = 15.0
     boundary: str = "mdbc"
     axi_momentum: str = "ring"
+    wall_force: str = "pair"
 
 
 @dataclass(frozen=True)
@@ -382,6 +386,7 @@ def parse_case(text: str, fname: str = "<case>") -> Case:
     coefsound = s.number("coefsound", 15.0, ge=5, le=100)
     fh_boundary = s.choice("boundary", "mdbc", ("mdbc", "dbc"))
     axi_momentum = s.choice("axi_momentum", ForcedHeave.axi_momentum, tuple(sph.AXI_MOMENTUM))
+    wall_force = s.choice("wall_force", ForcedHeave.wall_force, tuple(sph.WALL_FORCE))
     s.finish()
     if damp_wl >= tank_wl:
         raise CaseError(f"{fname}: forced_heave.damping_wavelengths = {damp_wl:g}: must be < "
@@ -395,7 +400,7 @@ def parse_case(text: str, fname: str = "<case>") -> Case:
         raise CaseError(f"{fname}: forced_heave.amplitude = {fa!r}: must be < body.draft = {draft:g} [m] "
                         "(the cylinder would leave the water)")
     forced = ForcedHeave(fa, fp, dodp, alpha, fperiods, aperiods, tank_wl, damp_wl, tank_depth, coefsound, fh_boundary,
-                         axi_momentum)
+                         axi_momentum, wall_force)
 
     # [time_domain]
     s = _Section(fname, "time_domain", raw.get("time_domain"))

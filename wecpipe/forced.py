@@ -217,6 +217,7 @@ def setup(case: Case, *, dp=None, d_over_dp=None, dim=3, quarter=True, amplitude
     c0 = fh.coefsound * math.sqrt(g * depth)
     st = sph.SolverSettings(dim=dim, dp=dp, c0=c0, coefh=coefh, rho0=rho0, gravity=g, axisymmetric=axi,
                             axi_momentum=fh.axi_momentum,
+                            wall_force=fh.wall_force,
                             alpha=fh.alpha if alpha is None else alpha,
                             boundary=fh.boundary if boundary is None else boundary,
                             lo=tuple(lo), hi=tuple(hi),

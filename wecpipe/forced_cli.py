@@ -75,9 +75,11 @@ def _echo(msg, as_json):
 
 
 def _run_key(case, fs, alpha, periods):
-    payload = json.dumps({"case": case.hash, "dim": fs.dim_label, "dp": fs.dp, "quarter": fs.quarter, "omega": fs.omega,
-                          "a": fs.amplitude, "alpha": alpha, "periods": periods,
-                          "boundary": fs.settings.boundary}, sort_keys=True)
+    settings = {"case": case.hash, "dim": fs.dim_label, "dp": fs.dp, "quarter": fs.quarter, "omega": fs.omega,
+                "a": fs.amplitude, "alpha": alpha, "periods": periods, "boundary": fs.settings.boundary}
+    if fs.settings.wall_force != "pair":   # keyed only off the default: earlier runs and checkpoints stay valid
+        settings["wall_force"] = fs.settings.wall_force
+    payload = json.dumps(settings, sort_keys=True)
     return hashlib.sha256(payload.encode()).hexdigest()[:16]
 
 
@@ -244,7 +246,7 @@ def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33
                "steps": series["steps"], "periods": periods, "analysis_periods": n_analysis,
                "particle_area_range": list(series["area_range"]),
                "body_volume": fs.body_volume, "body_volume_exact": fs.body_volume_exact,
-               "lattice_offsets": fs.offsets,
+               "lattice_offsets": fs.offsets, "wall_force": fs.settings.wall_force,
                "bem_added_mass": a33_bem, "bem_radiation_damping": b33_bem,
                "published_cd": PUBLISHED_CD.get(case.name)}
         if inv_series is not None:

@@ -4,7 +4,7 @@ Schema (SI units; see README "SPH cases"):
 
     name = "dambreak2d"
     [solver]   dim, dp, coefh, coefsound, reference_depth, alpha, delta, diffusion, cfl, boundary,
-               list_skin
+               wall_force (mDBC: "normal" or "pair"), list_skin
     [run]      end_time, output_interval, gauge_interval
     [tank]     length (x), width (y, 3D), height (z): a box of walls, open at the top
     [[fluid]]  lo = [x, y, z], hi = [x, y, z]: water blocks (their top is the still level)
@@ -91,6 +91,7 @@ def parse_sph_case(text: str, fname: str = "<case>") -> SphCase:
     diffusion = s.choice("diffusion", "fourtakas", tuple(sph.DIFFUSION))
     cfl = s.number("cfl", 0.2, gt=0, le=0.5)
     boundary = s.choice("boundary", "dbc", ("dbc", "mdbc"))
+    wall_force = s.choice("wall_force", sph.SolverSettings.wall_force, tuple(sph.WALL_FORCE))
     skin = s.number("list_skin", sph.SolverSettings.list_skin, ge=0, le=1)
     s.finish()
     s = _Section(fname, "run", raw.get("run"))
@@ -130,7 +131,7 @@ def parse_sph_case(text: str, fname: str = "<case>") -> SphCase:
     ref = ref_depth if ref_depth else surface
     settings = sph.SolverSettings(dim=dim, dp=dp, c0=coefsound * math.sqrt(9.81 * ref), coefh=coefh, alpha=alpha,
                                   delta=delta, diffusion=diffusion, boundary=boundary, cfl=cfl, lo=(0.0, 0.0, 0.0),
-                                  hi=(length, width, height), list_skin=skin)
+                                  hi=(length, width, height), list_skin=skin, wall_force=wall_force)
     return SphCase(name, fname, text, settings, end_time, out_dt, gauge_dt, tank, fluids, obstacles, tuple(gauges),
                    surface)
 

@@ -27,6 +27,8 @@ FLUID, WALL, MOVING = 0, 1, 2
 DIFFUSION = {"none": 0, "molteni": 1, "fourtakas": 2}
 # [AX-2] for fluid pairs in the axisymmetric mode (Params::axi_momentum in cpp/sph/simulation.hpp)
 AXI_MOMENTUM = {"ring": 0, "blend": 1, "area": 2, "ring_uncorrected": 3}
+# mDBC fluid-wall pressure force: along the wall normal or the pair line (Params::wall_force)
+WALL_FORCE = {"pair": 0, "normal": 1}
 
 
 AXI_COEFH = 1.2   # axisymmetric runs: h = 1.2 sqrt(2) dp (with 1.0, about 25 neighbours, the J0 sloshing
@@ -200,6 +202,11 @@ class SolverSettings:
     # axisymmetric [AX-2]: "ring" (corrected ring form), "ring_uncorrected", "blend" (the
     # uncorrected form blended to the area form within 2h of the axis), "area" (README, Axisymmetric)
     axi_momentum: str = "ring"
+    # mDBC: the pressure part of a fluid-wall pair's force along the pair line ("pair",
+    # DualSPHysics' form, the default) or along the wall's normal ("normal", experimental: the
+    # normal is the ghost offset's direction, true only where the ghost mirrors through a face;
+    # see Params::wall_force and README, "Wall force")
+    wall_force: str = "pair"
 
     @property
     def h(self):
@@ -244,6 +251,9 @@ def make_simulation(settings: SolverSettings, particles: ParticleSet):
     if settings.axi_momentum not in AXI_MOMENTUM:
         raise ValueError(f"axi_momentum = {settings.axi_momentum!r}: must be one of {', '.join(AXI_MOMENTUM)}")
     p.axi_momentum = AXI_MOMENTUM[settings.axi_momentum]
+    if settings.wall_force not in WALL_FORCE:
+        raise ValueError(f"wall_force = {settings.wall_force!r}: must be one of {', '.join(WALL_FORCE)}")
+    p.wall_force = WALL_FORCE[settings.wall_force]
     if settings.axisymmetric:
         sx = None   # the axis is the mirror plane; the core sets it
     if sx is not None:

@@ -67,6 +67,19 @@ struct Params {
     // Replacing [AX-1]'s u/r by the SPH du/dr near the axis made the near-axis jet of the
     // uncorrected form worse (issue 6 note)
     int axi_momentum = 0;
+    // mDBC, the pressure part of a fluid-wall pair's force: 0 along the pair line as in
+    // DualSPHysics (the default); 1 along the wall particle's normal, taken as its ghost
+    // offset's direction (experimental). A wall of particles seen along pair lines is rough on
+    // the scale of dp: fluid sliding along it (a heaving body's sides) feels a Coulomb-like
+    // friction, which in the inviscid forced heave of a half-immersed circle took about 40 % of
+    // the power the body put in, and the force counted it as radiation damping. Along the normal
+    // an inviscid wall pushes normally and the radiated flux matches the power put in
+    // (benchmarks/energy_budget_2d.py). The viscous part of the pair force ([SPH-3]) and the
+    // axisymmetric ring form's wall correction stay along the pair line. Not yet the default:
+    // where a ghost mirrors through a corner (a flat-bottomed body's corner region) its offset
+    // is no surface normal and fluid enters the body; the axisymmetric hemisphere went
+    // unstable near the axis (README, "Wall force").
+    int wall_force = 0;
     // neighbour lists gathered to 2h + skin serve the following stages and steps (Verlet lists)
     // while no particle has drifted by more than half the skin since they were gathered (off:
     // every stage sorts and gathers afresh; the results are the same, the tests compare them)
@@ -724,6 +737,7 @@ private:
         const bool fourtakas = p.diffusion == static_cast<int>(Diffusion::FOURTAKAS);
         const bool diffuse = p.diffusion != static_cast<int>(Diffusion::NONE) && p.delta > 0;
         const bool axi = p.axisymmetric, mdbc = p.boundary == 1;
+        const bool normal_walls = mdbc && p.wall_force == 1;
         const bool wrap = grid.periodic[0] || grid.periodic[1] || grid.periodic[2];
         const int nb = static_cast<int>(bodies.size());
         const int nthreads = omp_get_max_threads();
@@ -889,7 +903,21 @@ private:
                     const double w = corr ? -dx * inv_xa : 0.0;
                     double sr = s;
                     if (corr) sr -= mb * w * (press_r2_[b] - pa_r2) * fk;
-                    ax += sr * dx; ay += s * dy; az += s * dz;
+                    // Params::wall_force 1: the pressure part of the pair force along the wall
+                    // particle's unit normal n (mirror images: mirrored n), i.e. (F_p . n) n in
+                    // place of F_p; (qx, qy, qz) is that change, given to the body's reaction too
+                    double qx = 0.0, qy = 0.0, qz = 0.0;
+                    if (normal_walls) {
+                        double nx = sx * gx[b], ny = sy * gy[b], nz = gz[b];
+                        const double gn = std::sqrt(nx * nx + ny * ny + nz * nz);
+                        if (gn > 0.0) {
+                            nx /= gn; ny /= gn; nz /= gn;
+                            const double sp = -mb * (pa + press_[b]) * inv_rhoa * inv_rho_[b] * fk;
+                            const double fn = sp * (dx * nx + dy * ny + dz * nz);
+                            qx = fn * nx - sp * dx; qy = fn * ny - sp * dy; qz = fn * nz - sp * dz;
+                        }
+                    }
+                    ax += sr * dx + qx; ay += s * dy + qy; az += s * dz + qz;
                     if (kind[b] == MOVING && record_bodies) {
                         // reaction on the body: -m_a times the acceleration a receives from b
                         const int kb = body[b];
@@ -898,7 +926,8 @@ private:
                         // hoop term leaves to the body where its surface cuts the kernel)
                         double sz = s;
                         if (corr) sz -= mb * w * pa_r2 * fk;
-                        double fx = -mass[a] * sr * dx, fy = -mass[a] * s * dy, fz = -mass[a] * sz * dz;
+                        double fx = -mass[a] * (sr * dx + qx), fy = -mass[a] * (s * dy + qy),
+                               fz = -mass[a] * (sz * dz + qz);
                         double* o = mybf + 6 * kb;
                         o[0] += fx; o[1] += fy; o[2] += fz;
                         // moment about the moving reference point: for a translating body r_k - R(t) = r_k0 - R0
