@@ -112,6 +112,9 @@ class Pto:
     n: int
 
 
+_ADDED_FIELDS = {("forced_heave", "wall_force"): "pair"}   # see Case.hash
+
+
 @dataclass(frozen=True)
 class ForcedHeave:
     """Forced-heave test (SPEC section 6).
@@ -170,6 +173,11 @@ class Case:
         """Hash of the physical content (not the file name or comments)."""
         d = {f.name: asdict(getattr(self, f.name)) for f in fields(self)
              if f.name not in ("name", "path", "text")}
+        # fields added later, at the value that gives the behaviour from before they existed,
+        # stay out: stored runs and checkpoints of unchanged cases keep their keys
+        for (table, key), value in _ADDED_FIELDS.items():
+            if d[table].get(key) == value:
+                del d[table][key]
         return hashlib.sha256(repr(sorted(d.items())).encode()).hexdigest()[:16]
 
     @property
