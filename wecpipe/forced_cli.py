@@ -112,9 +112,13 @@ def _one_run(case, fs, alpha, periods, out, tag, as_json, verbose):
     t0 = _t.perf_counter()
     t_end = periods * 2 * math.pi / fs.omega
 
+    sim_t0 = []   # the simulated time this process started from (a resumed run: the checkpoint's)
+
     def progress(sim, rate, _eta):
         el = _t.perf_counter() - t0
-        eta = (t_end - sim.time) * el / max(sim.time, 1e-12)
+        if not sim_t0:
+            sim_t0.append(resume["time"] if resume is not None else 0.0)
+        eta = (t_end - sim.time) * el / max(sim.time - sim_t0[0], 1e-12)
         click.echo(f"\r  {tag}: t = {sim.time:.3f} / {t_end:.3f} s, {rate:.0f} steps/s, ETA {eta:.0f} s   ",
                    err=True, nl=False)
     import dataclasses
