@@ -342,3 +342,28 @@ def test_wall_force_along_the_normal_removes_the_rough_wall_loss():
     assert ratio_pair < 0.75
     assert ratio_normal > ratio_pair + 0.05
     assert b33_pair > 1.1 * b33_normal
+
+
+def test_sigterm_stops_a_run_like_ctrl_c_and_keeps_its_state(tmp_path):
+    # `kill` (SIGTERM) is handled as Ctrl-C: exit status 130 and the run's checkpoint on disk,
+    # no result file; the process is the installed command, as a user or a scheduler starts it
+    import signal
+    import subprocess
+    import sys
+    import time
+    case = section(tmp_path, periods=40, analysis=3)
+    out = tmp_path / "o"
+    err = tmp_path / "err.txt"
+    with open(err, "w") as fh:
+        proc = subprocess.Popen([sys.executable, "-c", "from wecpipe.cli import main; main()", "forced-heave",
+                                 str(case), "--dim", "2", "--inviscid", "--out", str(out)], stderr=fh,
+                                stdout=fh)
+        deadline = time.time() + 120
+        while "t = " not in err.read_text() and time.time() < deadline and proc.poll() is None:
+            time.sleep(0.2)
+        proc.send_signal(signal.SIGTERM)
+        rc = proc.wait(timeout=120)
+    assert rc == 130, err.read_text()
+    assert (out / ".section2d_fh_2d_dodp10_q_inviscid.checkpoint.h5").exists()
+    assert not (out / "section2d_fh_2d_dodp10_q_inviscid.h5").exists()
+    assert "the same command continues" in err.read_text()

@@ -447,7 +447,14 @@ def forced_heave(case, amplitude, period, dp, d_over_dp, alpha, inviscid, b33_so
                        bem_file=bem_file, out=out, as_json=as_json, verbose=verbose)
 
 
+def _terminate(signum, frame):
+    raise KeyboardInterrupt
+
+
 def main():
+    import signal
+    # a kill or a batch scheduler's stop is handled as Ctrl-C: a run saves its state first
+    signal.signal(signal.SIGTERM, _terminate)
     cli(prog_name="wecpipe")
 
 
