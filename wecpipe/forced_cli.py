@@ -75,11 +75,10 @@ def _echo(msg, as_json):
 
 
 def _run_key(case, fs, alpha, periods):
-    settings = {"case": case.hash, "dim": fs.dim_label, "dp": fs.dp, "quarter": fs.quarter, "omega": fs.omega,
-                "a": fs.amplitude, "alpha": alpha, "periods": periods, "boundary": fs.settings.boundary}
-    if fs.settings.wall_force != "pair":   # keyed only off the default: earlier runs and checkpoints stay valid
-        settings["wall_force"] = fs.settings.wall_force
-    payload = json.dumps(settings, sort_keys=True)
+    # the case hash covers the case's settings (forced_heave.wall_force among them)
+    payload = json.dumps({"case": case.hash, "dim": fs.dim_label, "dp": fs.dp, "quarter": fs.quarter, "omega": fs.omega,
+                          "a": fs.amplitude, "alpha": alpha, "periods": periods,
+                          "boundary": fs.settings.boundary}, sort_keys=True)
     return hashlib.sha256(payload.encode()).hexdigest()[:16]
 
 
@@ -112,21 +111,19 @@ def _one_run(case, fs, alpha, periods, out, tag, as_json, verbose):
     t0 = _t.perf_counter()
     t_end = periods * 2 * math.pi / fs.omega
 
-    sim_t0 = []   # the simulated time this process started from (a resumed run: the checkpoint's)
-
-    def progress(sim, rate, _eta):
-        el = _t.perf_counter() - t0
-        if not sim_t0:
-            sim_t0.append(resume["time"] if resume is not None else 0.0)
-        eta = (t_end - sim.time) * el / max(sim.time - sim_t0[0], 1e-12)
-        click.echo(f"\r  {tag}: t = {sim.time:.3f} / {t_end:.3f} s, {rate:.0f} steps/s, ETA {eta:.0f} s   ",
-                   err=True, nl=False)
-    import dataclasses
-    fs_run = dataclasses.replace(fs, settings=dataclasses.replace(fs.settings, alpha=alpha))
     ckpt = _checkpoint_path(path) if path is not None else None
     resume = _load_checkpoint(ckpt, key) if ckpt is not None else None
     if resume is not None:
         _echo(f"  {tag}: continuing from the checkpoint at t = {resume['time']:.4g} s ({ckpt})", as_json)
+    t_start = resume["time"] if resume is not None else 0.0   # the ETA counts from here
+
+    def progress(sim, rate, _eta):
+        el = _t.perf_counter() - t0
+        eta = (t_end - sim.time) * el / max(sim.time - t_start, 1e-12)
+        click.echo(f"\r  {tag}: t = {sim.time:.3f} / {t_end:.3f} s, {rate:.0f} steps/s, ETA {eta:.0f} s   ",
+                   err=True, nl=False)
+    import dataclasses
+    fs_run = dataclasses.replace(fs, settings=dataclasses.replace(fs.settings, alpha=alpha))
     saver = (lambda st: _save_checkpoint(ckpt, key, st)) if ckpt is not None else None
     try:
         r = forced.run(fs_run, periods, progress=progress, resume=resume, checkpoint=saver,
