@@ -9,9 +9,8 @@ symmetry plane), heaving at T = 3.2 s, and compares two powers per unit length, 
 - P_in = <-F v>, the mean power the body puts in (equal to 1/2 B33 omega^2 a^2 of [FH-3]);
 - P_wave = 2 x 1/2 rho g |eta_1|^2 c_g, the linear energy flux of the radiated waves, one each side
   (exact in 2D once the evanescent modes have died out, a few metres from the body), from
-  |eta_1| the first harmonic of the surface at gauges x = 3 to 8 m. The gauge is the water
-  column height from the particle areas m / rho, Gaussian-weighted over 1.5 dp, as in
-  hemisphere_energy_axisymmetric.py.
+  |eta_1| the first harmonic of the surface at gauges x = 3 to 8 m (forced.column_elevation:
+  the water column height from the particle areas).
 
 An inviscid run should give P_wave = P_in at every gauge past the near field; the difference
 is power lost near the body, and the force counts it as radiation damping. B33_wave =
@@ -46,7 +45,7 @@ from hemisphere_energy_axisymmetric import PERIOD, first_harmonic
 
 from scipy.integrate import quad
 
-from wecpipe import cases, forced, sph
+from wecpipe import cases, forced
 from wecpipe.freqdomain import wavenumber
 
 NAME = "energy_budget_2d"
@@ -99,14 +98,8 @@ def one(d_over_dp, boundary, amplitude, delta, coefsound, periods, wall_force="n
     times, etas = [], []
 
     def gauge(sim):
-        arr = sim.arrays()
-        fl = arr["kind"] == sph.FLUID
-        x = arr["x"][fl]
-        area = arr["mass"][fl] / arr["rho"][fl]
-        s = 1.5 * fs.dp
-        w = np.exp(-0.5 * ((x[None, :] - GAUGES[:, None]) / s) ** 2) / (math.sqrt(2 * math.pi) * s)
         times.append(sim.time)
-        etas.append(w @ area - fs.depth)
+        etas.append(forced.column_elevation(sim.arrays(), GAUGES, fs))
 
     t0 = time.perf_counter()
     run = forced.run(fs, periods, snapshot=False, every=PERIOD / 64, callback=gauge)

@@ -17,9 +17,10 @@ In an inviscid run P_in and P_wave should both be P_BEM = 1/2 B33_BEM omega^2 a^
 them is numerical dissipation near the body, which the force-based B33 counts as radiation (and
 a viscous run's Cd, with B33 from BEM, as drag).
 
-The gauge is the water column height from the particle areas: eta(r) = sum_a w(r_a - r) V_a - d,
-V_a = m_a / (2 pi r_a rho_a) the ring's area in the meridian plane and w a Gaussian of standard
-deviation 1.5 dp (integral 1), i.e. mass conservation in a strip, smooth in time.
+The gauge is forced.column_elevation, the water column height from the particle areas:
+eta(r) = sum_a w(r_a - r) V_a - d, V_a = m_a / (2 pi r_a rho_a) the ring's area in the meridian
+plane and w a Gaussian of standard deviation 1.5 dp (integral 1), i.e. mass conservation in a
+strip, smooth in time.
 
     python benchmarks/hemisphere_energy_axisymmetric.py [--d-over-dp 25,35,50] [--boundary mdbc]
         [--periods 5]
@@ -38,7 +39,7 @@ import numpy as np
 from _common import merge_rows, read, write
 from hemisphere_axisymmetric import case_text
 
-from wecpipe import cases, forced, sph
+from wecpipe import cases, forced
 
 NAME = "hemisphere_energy_axisymmetric"
 PERIOD, AMPLITUDE, RADIUS = 3.2, 0.25, 2.5
@@ -92,14 +93,8 @@ def one(d_over_dp, boundary, periods, ref_cache):
     times, etas = [], []
 
     def gauge(sim):
-        arr = sim.arrays()
-        fl = arr["kind"] == sph.FLUID
-        r = arr["x"][fl]
-        area = arr["mass"][fl] / (2 * math.pi * np.maximum(r, 0.25 * dp) * arr["rho"][fl])
-        s = 1.5 * dp
-        w = np.exp(-0.5 * ((r[None, :] - GAUGES[:, None]) / s) ** 2) / (math.sqrt(2 * math.pi) * s)
         times.append(sim.time)
-        etas.append(w @ area - depth)
+        etas.append(forced.column_elevation(sim.arrays(), GAUGES, fs))
 
     t0 = time.perf_counter()
     run = forced.run(fs, periods, snapshot=False, every=PERIOD / 64, callback=gauge)

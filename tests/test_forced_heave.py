@@ -295,7 +295,6 @@ def _radiated_over_input_power(wall_force):
     # P_in = <-F v> against the energy flux of the two radiated waves, 2 x 1/2 rho g |eta_1|^2 c_g,
     # |eta_1| the first harmonic of the surface (water column from the particle areas) at
     # x = 5-8 m, past the evanescent modes and before the damping zone (at 9.5 m)
-    from wecpipe import sph
     from wecpipe.freqdomain import wavenumber
     case = parse_case(CIRCLE.format(wall_force=wall_force), "circle2d.toml")
     fs = forced.setup(case, dim=2, quarter=True)
@@ -304,12 +303,8 @@ def _radiated_over_input_power(wall_force):
     times, etas = [], []
 
     def gauge(sim):
-        arr = sim.arrays()
-        fl = arr["kind"] == sph.FLUID
-        s = 1.5 * fs.dp
-        w = np.exp(-0.5 * ((arr["x"][fl][None, :] - gauges[:, None]) / s) ** 2) / (math.sqrt(2 * math.pi) * s)
         times.append(sim.time)
-        etas.append(w @ (arr["mass"][fl] / arr["rho"][fl]) - fs.depth)
+        etas.append(forced.column_elevation(sim.arrays(), gauges, fs))
     period = 3.2
     run = forced.run(fs, 6, snapshot=False, every=period / 32, callback=gauge)
     t, eta = np.array(times), np.array(etas)

@@ -401,6 +401,21 @@ def run(fs: ForcedHeaveSetup, periods: int, *, progress=None, snapshot=True, eve
                           stats.interrupted, area)
 
 
+def column_elevation(arrays, gauges, fs: ForcedHeaveSetup):
+    """Surface elevation at the horizontal positions `gauges` (x, or r in the axisymmetric mode)
+    from particle arrays: the water column height from the particle areas m / rho (rings:
+    m / (2 pi r rho)), Gaussian-weighted over 1.5 dp (integral 1), less the tank depth. Mass
+    conservation in a strip, smooth in time (the wave gauges of the energy budgets)."""
+    fl = arrays["kind"] == sph.FLUID
+    x = arrays["x"][fl]
+    area = arrays["mass"][fl] / arrays["rho"][fl]
+    if fs.axisymmetric:
+        area = area / (2 * math.pi * np.maximum(x, 0.25 * fs.dp))
+    s = 1.5 * fs.dp
+    w = np.exp(-0.5 * ((x[None, :] - np.asarray(gauges)[:, None]) / s) ** 2) / (math.sqrt(2 * math.pi) * s)
+    return w @ area - fs.depth
+
+
 def analyse(run_: ForcedHeaveRun, case: Case, n_periods, radiation_damping=None):
     """[FH-1]..[FH-4] over the last n whole periods, KC = 2 pi a / D."""
     fit = fourier.fit_harmonics(run_.time, run_.force, run_.setup.omega, n_periods)
