@@ -183,6 +183,43 @@ def test_lattice_measures_of_the_axisymmetric_body():
     assert np.all(fs.particles.pos[:, 0] > 0)
 
 
+def test_fluid_stays_out_of_a_fine_body_whose_side_is_on_a_lattice_line():
+    # cylinder2 at D/dp = 15: R / dp = 7.5, so a fluid column starts on the side, dp/4 from the
+    # fine body's outer column (body_refine 2). mDBC gives the wall particles the pressure of the
+    # fluid beside them, which does not push out a fluid particle that starts among them: that
+    # column sank into the body (1.0 dp past the surface by t = 0.85 s, 1.65 dp by 1.15 s,
+    # measured), and at D/dp = 25 it crossed the hollow body to the axis and stopped the run.
+    # The set-up now leaves out a fluid row within dp/4 outside a flat face (the gap to the
+    # body's particles is then at least 0.79 dp, as on a face midway between lattice lines); the
+    # fluid keeps outside the surface (at most 0.01 dp past it over the first 1.2 s, measured).
+    # Bound: 0.5 dp past the surface, i.e. in among the body's outer column, which the unfixed
+    # set-up passes at t = 0.65 s.
+    case = load_case("cases/cylinder2.toml")
+    fs = forced.setup(case, d_over_dp=15, dim="axi", body_refine=2)
+    ps, dp = fs.particles, fs.dp
+    R, draft = case.body.radius, case.body.draft
+    body, fluid = ps.kind == sph.MOVING, ps.kind == sph.FLUID
+    gaps = np.min(np.hypot(ps.pos[fluid, 0][:, None] - ps.pos[body, 0][None, :],
+                           ps.pos[fluid, 2][:, None] - ps.pos[body, 2][None, :]), axis=1)
+    assert gaps.min() > 0.75 * dp
+    # only the column on the side goes, from the bottom (z = -draft = -14 dp) to the still
+    # level: 14 points; the bottom, midway between lattice rows, loses nothing
+    assert fs.offsets["side"] == 0.5 and fs.offsets["bottom"] == 0.0
+    assert forced.setup(case, d_over_dp=15, dim="axi", body_refine=1).counts["fluid"] - fs.counts["fluid"] == 14
+    t, z, _ = forced.motion_table(fs.omega, fs.amplitude, 2.0)
+    worst = []
+
+    def probe(sim):
+        a = sim.arrays()
+        f = a["kind"] == sph.FLUID
+        zb = np.interp(sim.time, t, z)
+        worst.append(np.max(np.minimum(R - a["x"][f], a["z"][f] - (zb - draft))) / dp)
+
+    forced.run(fs, 0.9, snapshot=False, every=0.05, callback=probe)
+    assert len(worst) >= 20
+    assert max(worst) < 0.5, max(worst)
+
+
 def test_axisymmetric_refusals(tmp_path):
     case = parse_case(SMALL.format(shape="cylinder"), "s.toml")
     with pytest.raises(CaseError, match="no full tank"):

@@ -93,6 +93,33 @@ def _inside_body(pts, shape, dim, r, draft, top):
     return np.sqrt(rad ** 2 + pts[:, 2] ** 2) < r
 
 
+def _clear_of_flat_faces(water, shape, dim, r, draft, top, dp):
+    """Mask of the fluid lattice points that are not within dp/4 outside a flat face of the
+    body in the section plane: the cylinder's bottom, and its side in 2D and axisymmetric runs
+    (in 3D the side is curved in plan). Used with a body on a finer lattice (body_refine > 1).
+
+    Where a flat face lies on or near a fluid lattice line (cylinder2's side at D/dp = 25,
+    R / dp = 12.5; its bottom, 0.1 dp from a row, at D/dp = 24), a whole row of fluid starts on
+    the face, a quarter dp from the fine body's outer particles. mDBC gives the wall particles
+    the pressure of the fluid next to them, so it does not push such a row out: at D/dp = 25
+    (axisymmetric) the row on the side sank through the shell, crossed the hollow body to the
+    axis and stopped the run at t = 1.03 s (a particle at 0.69 rho0 inside the body). That row is
+    left out; the next one starts dp to 1.25 dp from the face, and the gap closes under the
+    hydrostatic pressure during the ramp. A curved face keeps its staircase: its few points
+    that start as close are each held by the fluid around them (the circle, the hemisphere and
+    the sphere run through with them, and leaving them out raised the circle's B33 from +6 % to
+    +15 % against Ursell, measured).
+    """
+    if shape != "cylinder":
+        return np.ones(len(water), bool)
+    rad = np.abs(water[:, 0]) if dim == 2 else np.hypot(water[:, 0], water[:, 1])
+    z = water[:, 2]
+    near = 0.25 * dp
+    below = (rad < r + near) & (z <= -draft) & (z > -draft - near)
+    beside = (dim == 2) & (z > -draft - near) & (z < top) & (rad >= r) & (rad < r + near)
+    return ~(below | beside)
+
+
 def _surface_distance_and_ghost(pts, shape, dim, r, draft, top, shell):
     """Distance to the body surface (inside points) and the mDBC ghost offset: mirror across
     the nearest surface along its outward normal; at the cylinder's bottom edge, mirror across
@@ -217,7 +244,8 @@ def setup(case: Case, *, dp=None, d_over_dp=None, dim=3, quarter=True, amplitude
     # +30 % against +36 % at dp and +6 % with the true shape). Where a fluid particle's cell
     # reaches into the true shape, its nearest body particles start closer than dp (the circle:
     # up to 4 g of start-up push on the first fluid row at dp/2, measured; a flat face midway
-    # between lattice lines has none): the first steps of the ramp push it out.
+    # between lattice lines has none): the first steps of the ramp push it out. Fluid points
+    # on a flat face are left out (_clear_of_flat_faces).
     fine = sph.lattice(blo, bhi, dp / refine, dim) if refine > 1 else solid
     if refine > 1:
         fine = fine[_inside_body(fine, b.shape, dim, r, draft, top_body)]
@@ -225,6 +253,8 @@ def setup(case: Case, *, dp=None, d_over_dp=None, dim=3, quarter=True, amplitude
     keep = dist < shell
     body_pts, body_ghost = fine[keep], ghost[keep]
     water = water[~_inside_body(water, b.shape, dim, r, draft, top_body)]
+    if refine > 1:
+        water = water[_clear_of_flat_faces(water, b.shape, dim, r, draft, top_body, dp)]
     walls = sph.box_walls(lo, hi, dp, dim, layers)
     wall_ghost = sph.box_wall_ghosts(walls, lo, hi, dim)
     if quarter:
