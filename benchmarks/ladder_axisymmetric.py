@@ -18,7 +18,8 @@ Run alone (OpenMP threads spin):
     python benchmarks/ladder_axisymmetric.py [--periods 3] [--points cylinder2:20,25,30 cylinder1:28]
         [--form ring] [--coefsound 15] [--body-refine 2]
 Rows carry body_refine (the body's spacing dp/K; rows from before it existed ran at K = 1), and
-the cost extrapolation uses the default K = 2 rows.
+the cost extrapolation uses the default K = 2 rows. A row run with --shared-cpu (beside another
+job) carries shared_cpu: its wall time is not a timing and the extrapolation leaves it out.
 Writes benchmarks/ladder_axisymmetric.json.
 """
 from __future__ import annotations
@@ -79,7 +80,8 @@ def extrapolate(rows, target=50):
     """Wall time at D/dp = target from a power law fitted to the measured runs of one case."""
     # the default form and sound speed, the latest run at each D/dp (older rows ran slower code)
     latest = {r["d_over_dp"]: r for r in rows if r["status"] == "ok" and r.get("coefsound", 15.0) == 15.0
-              and r.get("axi_momentum") == "ring" and r.get("body_refine", 1) == 2}
+              and r.get("axi_momentum") == "ring" and r.get("body_refine", 1) == 2
+              and not r.get("shared_cpu", False)}
     ok = list(latest.values())
     if len(ok) < 2:
         return None
@@ -102,6 +104,9 @@ def main():
     ap.add_argument("--form", default="ring", help="forced_heave.axi_momentum ([AX-2])")
     ap.add_argument("--coefsound", type=float, default=15.0, help="forced_heave.coefsound (c0 / sqrt(g d))")
     ap.add_argument("--body-refine", type=int, default=2, help="forced_heave.body_refine (body spacing dp/K)")
+    ap.add_argument("--shared-cpu", action="store_true",
+                    help="the run shares the CPU with another job: its wall time is kept, marked, and "
+                         "left out of the cost extrapolation")
     args = ap.parse_args()
     path = HERE / "ladder_axisymmetric.json"
     rows = json.loads(path.read_text())["runs"] if path.exists() else []
@@ -117,6 +122,8 @@ def main():
             if (name, n, args.periods, args.form, args.coefsound, args.body_refine) in done:
                 continue
             r = one(name, n, args.periods, form=args.form, coefsound=args.coefsound, body_refine=args.body_refine)
+            if args.shared_cpu:
+                r["shared_cpu"] = True
             rows.append(r)
             msg = (f"A33 = {r['added_mass']:.3g} kg (BEM {r['a33_bem']:.3g}), Cd = {r['drag_coefficient']:.3g} "
                    f"+- {r['spread']['drag_coefficient']:.2g} (paper SPH {REFERENCE[name]['sph']}), "
