@@ -312,6 +312,36 @@ def test_run_key_follows_the_body_lattice_the_run_uses():
         plain.forced_heave, body_refine=1)).hash
 
 
+def test_a_set_up_that_leaves_out_a_fluid_row_has_its_own_run_key(tmp_path):
+    # cylinder2 axisymmetric at D/dp = 15 leaves out the 14 fluid points on its side (body at
+    # dp/2, tests/test_axisymmetric.py): the key adds that number, so a stored run or checkpoint
+    # of the earlier set-up (the same case, 14 particles more) is not taken for it, while a
+    # set-up that leaves nothing out (D/dp = 30, the 3D default run) keeps its key. A checkpoint
+    # under the right key but of another particle count is not resumed either.
+    from pathlib import Path
+    from wecpipe.cases import load_case
+    from wecpipe.forced_cli import _load_checkpoint, _run_key, _save_checkpoint
+    case = load_case(Path(__file__).resolve().parents[1] / "cases" / "cylinder2.toml")
+    fs = forced.setup(case, d_over_dp=15, dim="axi")
+    assert fs.cleared == 14
+    earlier = dataclasses.replace(fs, cleared=0)
+    assert _run_key(case, fs, 0.01, 3) != _run_key(case, earlier, 0.01, 3)
+    aligned = forced.setup(case, d_over_dp=30, dim="axi")
+    assert aligned.cleared == 0
+    payload = json.dumps({"case": case.hash, "dim": "axi", "dp": aligned.dp, "quarter": True, "omega": aligned.omega,
+                          "a": aligned.amplitude, "alpha": 0.01, "periods": 3, "boundary": aligned.settings.boundary},
+                         sort_keys=True)
+    import hashlib
+    assert _run_key(case, aligned, 0.01, 3) == hashlib.sha256(payload.encode()).hexdigest()[:16]
+    n = fs.particles.n
+    state = {k: np.zeros(n + 14) for k in forced.STATE_FIELDS}
+    state.update(time=0.5, steps=10, wall_time=1.0, area_range=(1.0, 1.0), force_time=np.zeros(3), force=np.zeros(3))
+    path = tmp_path / ".c.checkpoint.h5"
+    _save_checkpoint(path, "k", state)
+    assert _load_checkpoint(path, "k", n + 14)["time"] == 0.5
+    assert _load_checkpoint(path, "k", n) is None
+
+
 def test_setup_rejects_coarse_dp():
     case = parse_case(SECTION.format(period=0.8, periods=3, analysis=2, tank=0.75, damp=0.35), "s.toml")
     with pytest.raises(CaseError, match="at least 6 are needed"):

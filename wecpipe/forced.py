@@ -64,6 +64,7 @@ class ForcedHeaveSetup:
     # see lattice_offsets()
     offsets: dict = field(default_factory=dict)
     body_refine: int = 1          # the body's lattice spacing is dp / body_refine
+    cleared: int = 0              # fluid lattice points left out on flat faces (_clear_of_flat_faces)
 
     @property
     def kc(self) -> float:
@@ -253,8 +254,11 @@ def setup(case: Case, *, dp=None, d_over_dp=None, dim=3, quarter=True, amplitude
     keep = dist < shell
     body_pts, body_ghost = fine[keep], ghost[keep]
     water = water[~_inside_body(water, b.shape, dim, r, draft, top_body)]
+    cleared = 0
     if refine > 1:
-        water = water[_clear_of_flat_faces(water, b.shape, dim, r, draft, top_body, dp)]
+        clear = _clear_of_flat_faces(water, b.shape, dim, r, draft, top_body, dp)
+        cleared = int(np.sum(~clear))
+        water = water[clear]
     walls = sph.box_walls(lo, hi, dp, dim, layers)
     wall_ghost = sph.box_wall_ghosts(walls, lo, hi, dim)
     if quarter:
@@ -300,7 +304,7 @@ def setup(case: Case, *, dp=None, d_over_dp=None, dim=3, quarter=True, amplitude
                             area_exact, area_lat,
                             {"fluid": ps.count(sph.FLUID), "wall": ps.count(sph.WALL), "body": ps.count(sph.MOVING),
                              "total": ps.n}, geometry, D, lattice_offsets(b.shape, geometry, r, draft, depth, dp),
-                            refine)
+                            refine, cleared)
 
 
 def tank_size(case: Case, omega, dp):

@@ -44,8 +44,9 @@ def _save_checkpoint(path, key, state):
                 f.create_dataset(k, data=np.asarray(state[k]))
 
 
-def _load_checkpoint(path, key):
-    """The state saved for this run key, or None (no file, another run's, or unreadable)."""
+def _load_checkpoint(path, key, n=None):
+    """The state saved for this run key, or None (no file, another run's, one of another
+    particle count n, or unreadable)."""
     import h5py
     if not path.exists():
         return None
@@ -54,6 +55,8 @@ def _load_checkpoint(path, key):
             if f.attrs.get("run_key") != key:
                 return None
             st = {k: f[k][:] for k in forced.STATE_FIELDS + ("force_time", "force")}
+            if n is not None and len(st["x"]) != n:
+                return None
             st.update(time=float(f.attrs["time"]), steps=int(f.attrs["steps"]),
                       wall_time=float(f.attrs["wall_time"]), area_range=tuple(f.attrs["area_range"]))
             return st
@@ -78,11 +81,16 @@ def _echo(msg, as_json):
 def _run_key(case, fs, alpha, periods):
     # the case hash covers the case's settings (forced_heave.wall_force among them), with the
     # body lattice the run uses (--body-refine or the case's): at dp it drops out of the hash,
-    # so runs from before body_refine keep their keys
+    # so runs from before body_refine keep their keys. A set-up that leaves out fluid rows on a
+    # flat face (forced._clear_of_flat_faces, added later) adds their number, so a stored run or
+    # checkpoint of the earlier set-up is not taken for it; every other key stays as it was.
     ran = dataclasses.replace(case, forced_heave=dataclasses.replace(case.forced_heave, body_refine=fs.body_refine))
-    payload = json.dumps({"case": ran.hash, "dim": fs.dim_label, "dp": fs.dp, "quarter": fs.quarter,
-                          "omega": fs.omega, "a": fs.amplitude, "alpha": alpha, "periods": periods,
-                          "boundary": fs.settings.boundary}, sort_keys=True)
+    fields = {"case": ran.hash, "dim": fs.dim_label, "dp": fs.dp, "quarter": fs.quarter,
+              "omega": fs.omega, "a": fs.amplitude, "alpha": alpha, "periods": periods,
+              "boundary": fs.settings.boundary}
+    if fs.cleared:
+        fields["cleared"] = fs.cleared
+    payload = json.dumps(fields, sort_keys=True)
     return hashlib.sha256(payload.encode()).hexdigest()[:16]
 
 
@@ -116,7 +124,7 @@ def _one_run(case, fs, alpha, periods, out, tag, as_json, verbose):
     t_end = periods * 2 * math.pi / fs.omega
 
     ckpt = _checkpoint_path(path) if path is not None else None
-    resume = _load_checkpoint(ckpt, key) if ckpt is not None else None
+    resume = _load_checkpoint(ckpt, key, fs.particles.n) if ckpt is not None else None
     if resume is not None:
         _echo(f"  {tag}: continuing from the checkpoint at t = {resume['time']:.4g} s ({ckpt})", as_json)
     t_start = resume["time"] if resume is not None else 0.0   # the ETA counts from here
@@ -221,6 +229,9 @@ def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33
             _echo(f"  warning: the body is off the lattice: {what} from midway between lattice lines (0 is "
                   "aligned, 0.5 puts fluid on the surface; whole R/dp, (depth - draft)/dp and depth/dp align them): "
                   "A33, B33 and Cd carry that offset (README, forced heave, 'Resolution')", as_json)
+        if fs.cleared:
+            _echo(f"  {fs.cleared} fluid lattice points on a flat face of the body left out (they would start among "
+                  "the finer body's particles; README, 'Wall roughness')", as_json)
         if fs.axisymmetric:
             _echo("  warning: the axisymmetric mode is experimental (README, 'Axisymmetric mode'): verified at "
                   "D/dp <= 30 only, near-axis particle areas drift; check Cd against the 3D quarter tank",
@@ -254,7 +265,7 @@ def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33
                "steps": series["steps"], "periods": periods, "analysis_periods": n_analysis,
                "particle_area_range": list(series["area_range"]),
                "body_volume": fs.body_volume, "body_volume_exact": fs.body_volume_exact,
-               "lattice_offsets": fs.offsets, "wall_force": fs.settings.wall_force,
+               "lattice_offsets": fs.offsets, "fluid_left_out": fs.cleared, "wall_force": fs.settings.wall_force,
                "body_refine": fs.body_refine,
                "bem_added_mass": a33_bem, "bem_radiation_damping": b33_bem,
                "published_cd": PUBLISHED_CD.get(case.name)}
