@@ -199,8 +199,8 @@ def test_fluid_stays_out_of_a_fine_body_whose_side_is_on_a_lattice_line():
     ps, dp = fs.particles, fs.dp
     R, draft = case.body.radius, case.body.draft
     body, fluid = ps.kind == sph.MOVING, ps.kind == sph.FLUID
-    gaps = np.min(np.hypot(ps.pos[fluid, 0][:, None] - ps.pos[body, 0][None, :],
-                           ps.pos[fluid, 2][:, None] - ps.pos[body, 2][None, :]), axis=1)
+    from scipy.spatial import cKDTree
+    gaps = cKDTree(ps.pos[body][:, [0, 2]]).query(ps.pos[fluid][:, [0, 2]])[0]
     assert gaps.min() > 0.75 * dp
     # only the column on the side goes, from the bottom (z = -draft = -14 dp) to the still
     # level: 14 points; the bottom, midway between lattice rows, loses nothing

@@ -54,9 +54,9 @@ def _load_checkpoint(path, key, n=None):
         with h5py.File(path, "r") as f:
             if f.attrs.get("run_key") != key:
                 return None
-            st = {k: f[k][:] for k in forced.STATE_FIELDS + ("force_time", "force")}
-            if n is not None and len(st["x"]) != n:
+            if n is not None and f["x"].shape[0] != n:
                 return None
+            st = {k: f[k][:] for k in forced.STATE_FIELDS + ("force_time", "force")}
             st.update(time=float(f.attrs["time"]), steps=int(f.attrs["steps"]),
                       wall_time=float(f.attrs["wall_time"]), area_range=tuple(f.attrs["area_range"]))
             return st
