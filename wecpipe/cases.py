@@ -112,7 +112,8 @@ class Pto:
     n: int
 
 
-_ADDED_FIELDS = {("forced_heave", "wall_force"): "pair", ("forced_heave", "body_refine"): 1}   # see Case.hash
+_ADDED_FIELDS = {("forced_heave", "wall_force"): "pair", ("forced_heave", "body_refine"): 1,
+                 ("forced_heave", "axi_remesh"): False}   # see Case.hash
 
 
 @dataclass(frozen=True)
@@ -131,7 +132,8 @@ class ForcedHeave:
     along the pair lines as DualSPHysics, the default; "normal" is experimental, see
     sph.SolverSettings and README, "Wall roughness"), body_refine (the body's particles on a lattice
     of spacing dp / body_refine, 1 to 4, default 2: a finer body is a smoother wall; README,
-    "Wall roughness").
+    "Wall roughness"), axi_remesh (the axisymmetric mode splits and merges fluid rings whose area
+    V/dp^2 leaves [0.6, 1.7], SPEC section 5b; default false; README, "Axisymmetric mode").
     """
     amplitude: float
     period: float
@@ -147,6 +149,7 @@ class ForcedHeave:
     axi_momentum: str = "ring"
     wall_force: str = "pair"
     body_refine: int = 2
+    axi_remesh: bool = False
 
 
 @dataclass(frozen=True)
@@ -399,6 +402,7 @@ def parse_case(text: str, fname: str = "<case>") -> Case:
     axi_momentum = s.choice("axi_momentum", ForcedHeave.axi_momentum, tuple(sph.AXI_MOMENTUM))
     wall_force = s.choice("wall_force", ForcedHeave.wall_force, tuple(sph.WALL_FORCE))
     body_refine = s.integer("body_refine", ForcedHeave.body_refine, ge=1, le=4)
+    axi_remesh = s.boolean("axi_remesh", ForcedHeave.axi_remesh)
     s.finish()
     if damp_wl >= tank_wl:
         raise CaseError(f"{fname}: forced_heave.damping_wavelengths = {damp_wl:g}: must be < "
@@ -412,7 +416,7 @@ def parse_case(text: str, fname: str = "<case>") -> Case:
         raise CaseError(f"{fname}: forced_heave.amplitude = {fa!r}: must be < body.draft = {draft:g} [m] "
                         "(the cylinder would leave the water)")
     forced = ForcedHeave(fa, fp, dodp, alpha, fperiods, aperiods, tank_wl, damp_wl, tank_depth, coefsound, fh_boundary,
-                         axi_momentum, wall_force, body_refine)
+                         axi_momentum, wall_force, body_refine, axi_remesh)
 
     # [time_domain]
     s = _Section(fname, "time_domain", raw.get("time_domain"))

@@ -424,6 +424,9 @@ def simulate(case, out, no_vtk, as_json, quiet, resume):
 @click.option("--boundary", type=click.Choice(["mdbc", "dbc"]), default=None, help="Wall treatment (default: case).")
 @click.option("--body-refine", type=click.IntRange(1, 4), default=None,
               help="Body particles at spacing dp/K, K = 1-4: a smoother wall (default: case forced_heave.body_refine).")
+@click.option("--remesh/--no-remesh", default=None,
+              help="Axisymmetric: split and merge fluid rings whose area V/dp^2 leaves [0.6, 1.7] "
+                   "(default: case forced_heave.axi_remesh; README, 'Axisymmetric mode').")
 @click.option("--quarter/--full", default=True, show_default=True,
               help="3D: a quarter tank with two symmetry planes (2D: a half); --full: the whole tank.")
 @click.option("--dim", type=click.Choice(["2", "3", "axi"]), default="3", show_default=True,
@@ -435,7 +438,7 @@ def simulate(case, out, no_vtk, as_json, quiet, resume):
 @click.option("--d-over-dp-sweep", default=None, help="N1,N2,...: convergence study over these D/dp.")
 @bem_option
 @output_options
-def forced_heave(case, amplitude, period, dp, d_over_dp, alpha, inviscid, b33_source, n_periods, boundary, body_refine, quarter,
+def forced_heave(case, amplitude, period, dp, d_over_dp, alpha, inviscid, b33_source, n_periods, boundary, body_refine, remesh, quarter,
                  dim, axisymmetric, dp_sweep, d_over_dp_sweep, bem_file, out, as_json, verbose):
     """SPH forced-heave test: added mass A33, radiation damping B33 and drag coefficient Cd
     from the Fourier analysis of the fluid force (SPEC section 6), with per-period spread.
@@ -450,7 +453,7 @@ def forced_heave(case, amplitude, period, dp, d_over_dp, alpha, inviscid, b33_so
         dim = "axi"
     forced_cli.command(case, amplitude=amplitude, period=period, dp=dp, d_over_dp=d_over_dp, alpha=alpha,
                        inviscid=inviscid, b33_source=b33_source, n_periods=n_periods, boundary=boundary,
-                       body_refine=body_refine, quarter=quarter, dim=dim if dim == "axi" else int(dim), dp_sweep=dp_sweep, d_over_dp_sweep=d_over_dp_sweep,
+                       body_refine=body_refine, remesh=remesh, quarter=quarter, dim=dim if dim == "axi" else int(dim), dp_sweep=dp_sweep, d_over_dp_sweep=d_over_dp_sweep,
                        bem_file=bem_file, out=out, as_json=as_json, verbose=verbose)
 
 

@@ -28,6 +28,7 @@ import numpy as np
 from . import fourier, sph
 from .cases import Case, CaseError
 from .freqdomain import wavenumber
+from . import remesh
 
 MAX_PARTICLES = 3e7   # about 3 GB of particle arrays and neighbour grid: beyond that, refuse
 
@@ -65,6 +66,7 @@ class ForcedHeaveSetup:
     offsets: dict = field(default_factory=dict)
     body_refine: int = 1          # the body's lattice spacing is dp / body_refine
     cleared: int = 0              # fluid lattice points left out on flat faces (_clear_of_flat_faces)
+    remesh: bool = False          # axisymmetric: split and merge fluid rings during the run (remesh.py)
 
     @property
     def kc(self) -> float:
@@ -153,7 +155,7 @@ def _surface_distance_and_ghost(pts, shape, dim, r, draft, top, shell):
 
 
 def setup(case: Case, *, dp=None, d_over_dp=None, dim=3, quarter=True, amplitude=None, period=None,
-          alpha=None, boundary=None, coefh=None, body_refine=None) -> ForcedHeaveSetup:
+          alpha=None, boundary=None, coefh=None, body_refine=None, remesh=None) -> ForcedHeaveSetup:
     """Particles and solver settings of the forced-heave test of `case`.
 
     dim: 3, 2 (a section per unit length) or "axi" (the body of revolution in the meridian
@@ -162,6 +164,8 @@ def setup(case: Case, *, dp=None, d_over_dp=None, dim=3, quarter=True, amplitude
     fluid's (None: the case's forced_heave.body_refine), each of mass rho0 (dp / body_refine)^dim
     (axisymmetric: rho0 2 pi r (dp / body_refine)^2). The shell keeps its thickness (the kernel
     support) and the lattice measures of the body stay those of the fluid's lattice.
+    remesh: axisymmetric only, split and merge fluid rings whose area leaves the band of
+    remesh.RemeshLimits during the run (None: the case's forced_heave.axi_remesh).
     """
     b, fh = case.body, case.forced_heave
     geometry = {3: "3d", 2: "2d", "3": "3d", "2": "2d", "axi": "axi"}.get(dim)
@@ -177,6 +181,10 @@ def setup(case: Case, *, dp=None, d_over_dp=None, dim=3, quarter=True, amplitude
                             "of the whole tank; there is no full tank to run")
         dim = 2
     dim = int(dim)
+    if remesh and not axi:
+        raise CaseError("remesh: splitting and merging of rings is for the axisymmetric mode (dim 'axi') only; "
+                        "2D and 3D particles keep their area")
+    remesh = bool(fh.axi_remesh if remesh is None else remesh) and axi
     if coefh is None:
         coefh = sph.AXI_COEFH if axi else 1.0
     D, r, draft = b.diameter, b.radius, b.draft
@@ -304,7 +312,7 @@ def setup(case: Case, *, dp=None, d_over_dp=None, dim=3, quarter=True, amplitude
                             area_exact, area_lat,
                             {"fluid": ps.count(sph.FLUID), "wall": ps.count(sph.WALL), "body": ps.count(sph.MOVING),
                              "total": ps.n}, geometry, D, lattice_offsets(b.shape, geometry, r, draft, depth, dp),
-                            refine, cleared)
+                            refine, cleared, remesh)
 
 
 def tank_size(case: Case, omega, dp):
@@ -372,9 +380,37 @@ class ForcedHeaveRun:
     snapshot: dict | None
     interrupted: bool = False
     area_range: tuple = (1.0, 1.0)   # axisymmetric: extreme fluid particle areas V/dp^2 seen during the run
+    split: int = 0                   # rings split (fs.remesh)
+    merged: int = 0                  # ring pairs merged (fs.remesh)
+    particles_end: int = 0           # particles at the end (differs from the set-up's after remeshing)
 
 
 STATE_FIELDS = ("x", "y", "z", "vx", "vy", "vz", "rho")
+REMESH_PER_PERIOD = 20   # splitting and merging passes per period (fs.remesh)
+
+
+def _remeshed_set(setup_particles: sph.ParticleSet, st) -> sph.ParticleSet:
+    """The ParticleSet of a state whose fluid rings were split and merged: the boundary
+    particles are the set-up's, in its order and at its (rest) positions (the body's motion
+    is prescribed from them; restore() then places everything), the fluid is the state's."""
+    ps = setup_particles
+    kind = np.asarray(st["kind"])
+    bnd = ps.kind != sph.FLUID
+    if int(np.sum(kind != sph.FLUID)) != int(np.sum(bnd)):
+        raise ValueError("resume: the state's boundary particles are not this set-up's")
+    n = len(kind)
+    pos = np.column_stack([np.asarray(st[k], float) for k in ("x", "y", "z")])
+    vel = np.column_stack([np.asarray(st[k], float) for k in ("vx", "vy", "vz")])
+    sb = kind != sph.FLUID
+    pos[sb] = ps.pos[bnd]
+    body = np.full(n, -1, np.int32)
+    body[sb] = ps.body[bnd]
+    ghost = np.zeros((n, 3))
+    if ps.ghost is not None:
+        ghost[sb] = ps.ghost[bnd]
+    mass = np.asarray(st["mass"], float).copy()
+    return sph.ParticleSet(pos, vel, np.asarray(st["rho"], float).copy(), mass, kind.astype(np.int32), body,
+                           ps.nbodies, ghost)
 
 
 def run(fs: ForcedHeaveSetup, periods: int, *, progress=None, snapshot=True, every=None,
@@ -399,36 +435,51 @@ def run(fs: ForcedHeaveSetup, periods: int, *, progress=None, snapshot=True, eve
     relax = (0.25 * period, 12.0 / period) if fs.axisymmetric else ()
     st = sph.SolverSettings(**{**fs.settings.__dict__, "damping_box": (0.0, 0.0, inner, inner, fs.damping_length),
                                "damping_rate": 3.0 * fs.omega, "relax": relax})
-    sim = sph.make_simulation(st, fs.particles)
     t_end = periods * 2 * math.pi / fs.omega
     t, z, v = motion_table(fs.omega, fs.amplitude, t_end + 1.0)
     zeros = np.zeros_like(t)
-    sim.set_motion(0, t, zeros, zeros, z, zeros, zeros, v, [0.0, 0.0, 0.0])
+
+    def new_sim(particles):
+        s_ = sph.make_simulation(st, particles)
+        s_.set_motion(0, t, zeros, zeros, z, zeros, zeros, v, [0.0, 0.0, 0.0])
+        return s_
     area = [math.inf, -math.inf]
     prev_t, prev_f, prev_wall = np.zeros(0), np.zeros(0), 0.0
+    remeshed = {"split": 0, "merged": 0}
     if resume is not None:
-        if len(resume["x"]) != fs.particles.n:
+        ps = fs.particles
+        if "mass" in resume:   # a run that split and merged rings: its own particle set
+            ps = _remeshed_set(fs.particles, resume)
+        elif len(resume["x"]) != fs.particles.n:
             raise ValueError(f"resume: the state has {len(resume['x'])} particles, this setup {fs.particles.n}")
+        sim = new_sim(ps)
         sim.restore(*(np.asarray(resume[k], dtype=float) for k in STATE_FIELDS), float(resume["time"]),
                     int(resume["steps"]))
         prev_t, prev_f = np.asarray(resume["force_time"], float), np.asarray(resume["force"], float)
         prev_wall = float(resume["wall_time"])
         area = [float(resume["area_range"][0]), float(resume["area_range"][1])]
+        remeshed = {"split": int(resume.get("split", 0)), "merged": int(resume.get("merged", 0))}
+    else:
+        sim = new_sim(fs.particles)
     t0 = _time.perf_counter()
+    cur = {"sim": sim, "prev_t": prev_t, "prev_f": prev_f}
 
     def history(s):
         bf = s.body_forces(0)
-        return (np.concatenate([prev_t, np.asarray(bf["time"])]),
-                np.concatenate([prev_f, np.asarray(bf["fz"]) * fs.symmetry_factor]))
+        return (np.concatenate([cur["prev_t"], np.asarray(bf["time"])]),
+                np.concatenate([cur["prev_f"], np.asarray(bf["fz"]) * fs.symmetry_factor]))
 
     def state(s):
         arr = s.arrays()
         order = np.argsort(arr["id"])
         ft, ff = history(s)
         lo_, hi_, _n = s.area_monitor()
-        return {**{k: np.asarray(arr[k])[order] for k in STATE_FIELDS}, "time": s.time, "steps": s.steps,
-                "force_time": ft, "force": ff, "wall_time": prev_wall + _time.perf_counter() - t0,
-                "area_range": (min(area[0], lo_), max(area[1], hi_))}
+        st_ = {**{k: np.asarray(arr[k])[order] for k in STATE_FIELDS}, "time": s.time, "steps": s.steps,
+               "force_time": ft, "force": ff, "wall_time": prev_wall + _time.perf_counter() - t0,
+               "area_range": (min(area[0], lo_), max(area[1], hi_))}
+        if fs.remesh:   # the particle set changes: the state carries it (ring masses, kinds)
+            st_.update(mass=np.asarray(arr["mass"])[order], kind=np.asarray(arr["kind"])[order], **remeshed)
+        return st_
     last_ckpt = [_time.perf_counter()]
 
     def monitor(s, rate, eta):
@@ -440,8 +491,38 @@ def run(fs: ForcedHeaveSetup, periods: int, *, progress=None, snapshot=True, eve
         if checkpoint is not None and _time.perf_counter() - last_ckpt[0] >= checkpoint_every:
             checkpoint(state(s))
             last_ckpt[0] = _time.perf_counter()
-    stats = sph.run(sim, t_end, progress=monitor, every=every, callback=callback,
-                    report_every=min(1.0, checkpoint_every) if checkpoint is not None else 1.0)
+    # splitting and merging (axisymmetric, fs.remesh) between segments of REMESH_PER_PERIOD per
+    # period, from the end of the start-up relaxation on; without it, one segment
+    seg = period / REMESH_PER_PERIOD
+    next_remesh = (max(relax[0] if relax else 0.0, sim.time) // seg + 1) * seg if fs.remesh else math.inf
+    while True:
+        sim = cur["sim"]
+        stop = min(t_end, next_remesh)
+        stats = sph.run(sim, stop, progress=monitor, every=every, callback=callback,
+                        report_every=min(1.0, checkpoint_every) if checkpoint is not None else 1.0)
+        if stats.interrupted or sim.time >= t_end - 1e-12:
+            break
+        next_remesh += seg
+        lo_, hi_, _n = sim.area_monitor()
+        area[0], area[1] = min(area[0], lo_), max(area[1], hi_)
+        arr = sim.arrays()
+        order = np.argsort(arr["id"])
+        pos = np.column_stack([np.asarray(arr[k])[order] for k in ("x", "y", "z")])
+        vel = np.column_stack([np.asarray(arr[k])[order] for k in ("vx", "vy", "vz")])
+        res = remesh.split_merge(pos, vel, np.asarray(arr["rho"])[order], np.asarray(arr["mass"])[order],
+                                 np.asarray(arr["kind"])[order], fs.dp)
+        if res.split == 0 and res.merged == 0:
+            continue
+        remeshed["split"] += res.split
+        remeshed["merged"] += res.merged
+        cur["prev_t"], cur["prev_f"] = history(sim)
+        snapshot_state = {"x": res.pos[:, 0], "y": res.pos[:, 1], "z": res.pos[:, 2], "vx": res.vel[:, 0],
+                          "vy": res.vel[:, 1], "vz": res.vel[:, 2], "rho": res.rho, "mass": res.mass,
+                          "kind": res.kind}
+        nsim = new_sim(_remeshed_set(fs.particles, snapshot_state))
+        nsim.restore(*(np.asarray(snapshot_state[k], dtype=float) for k in STATE_FIELDS), sim.time, sim.steps)
+        cur["sim"] = nsim
+    sim = cur["sim"]
     if stats.interrupted and checkpoint is not None:
         checkpoint(state(sim))
     wall = prev_wall + _time.perf_counter() - t0
@@ -454,7 +535,7 @@ def run(fs: ForcedHeaveSetup, periods: int, *, progress=None, snapshot=True, eve
         arr["vorticity"] = sim.vorticity()
         snap = arr
     return ForcedHeaveRun(fs, tt, fz, np.interp(tt, t, z), np.interp(tt, t, v), wall, sim.steps, snap,
-                          stats.interrupted, area)
+                          stats.interrupted, area, remeshed["split"], remeshed["merged"], sim.size)
 
 
 def column_elevation(arrays, gauges, fs: ForcedHeaveSetup):

@@ -42,6 +42,10 @@ def _save_checkpoint(path, key, state):
             f.attrs["area_range"] = np.asarray(state["area_range"], float)
             for k in forced.STATE_FIELDS + ("force_time", "force"):
                 f.create_dataset(k, data=np.asarray(state[k]))
+            if "mass" in state:   # a run that splits and merges rings (forced.run, fs.remesh)
+                f.create_dataset("mass", data=np.asarray(state["mass"]))
+                f.create_dataset("kind", data=np.asarray(state["kind"]))
+                f.attrs["split"], f.attrs["merged"] = int(state["split"]), int(state["merged"])
 
 
 def _load_checkpoint(path, key, n=None):
@@ -59,6 +63,9 @@ def _load_checkpoint(path, key, n=None):
             st = {k: f[k][:] for k in forced.STATE_FIELDS + ("force_time", "force")}
             st.update(time=float(f.attrs["time"]), steps=int(f.attrs["steps"]),
                       wall_time=float(f.attrs["wall_time"]), area_range=tuple(f.attrs["area_range"]))
+            if "mass" in f:
+                st.update(mass=f["mass"][:], kind=f["kind"][:], split=int(f.attrs["split"]),
+                          merged=int(f.attrs["merged"]))
             return st
     except (OSError, KeyError):
         return None
@@ -84,7 +91,9 @@ def _run_key(case, fs, alpha, periods):
     # so runs from before body_refine keep their keys. A set-up that leaves out fluid rows on a
     # flat face (forced._clear_of_flat_faces, added later) adds their number, so a stored run or
     # checkpoint of the earlier set-up is not taken for it; every other key stays as it was.
-    ran = dataclasses.replace(case, forced_heave=dataclasses.replace(case.forced_heave, body_refine=fs.body_refine))
+    # (and, the same way, the ring splitting and merging it uses: off drops out of the hash)
+    ran = dataclasses.replace(case, forced_heave=dataclasses.replace(case.forced_heave, body_refine=fs.body_refine,
+                                                                     axi_remesh=fs.remesh))
     fields = {"case": ran.hash, "dim": fs.dim_label, "dp": fs.dp, "quarter": fs.quarter,
               "omega": fs.omega, "a": fs.amplitude, "alpha": alpha, "periods": periods,
               "boundary": fs.settings.boundary}
@@ -105,7 +114,11 @@ def _cached_run(path, key):
             ar = f["result"].attrs.get("particle_area_range")
             return {k: f["series"][k][:] for k in ("time", "force", "heave", "velocity")} | {
                 "wall_time": float(f["result"].attrs["wall_time_s"]), "steps": int(f["result"].attrs["steps"]),
-                "area_range": tuple(float(v) for v in ar) if ar is not None else (1.0, 1.0)}
+                "area_range": tuple(float(v) for v in ar) if ar is not None else (1.0, 1.0),
+                "split": int(f["result"].attrs.get("rings_split", 0)),
+                "merged": int(f["result"].attrs.get("rings_merged", 0)),
+                "particles_end": int(f["result"].attrs.get("particles_end", f["meta"].attrs["particles"]
+                                                           if "meta" in f else 0))}
     except OSError:
         return None
 
@@ -124,7 +137,8 @@ def _one_run(case, fs, alpha, periods, out, tag, as_json, verbose):
     t_end = periods * 2 * math.pi / fs.omega
 
     ckpt = _checkpoint_path(path) if path is not None else None
-    resume = _load_checkpoint(ckpt, key, fs.particles.n) if ckpt is not None else None
+    # a run that splits and merges rings changes its particle count: the key alone identifies it
+    resume = _load_checkpoint(ckpt, key, None if fs.remesh else fs.particles.n) if ckpt is not None else None
     if resume is not None:
         _echo(f"  {tag}: continuing from the checkpoint at t = {resume['time']:.4g} s ({ckpt})", as_json)
     t_start = resume["time"] if resume is not None else 0.0   # the ETA counts from here
@@ -152,7 +166,8 @@ def _one_run(case, fs, alpha, periods, out, tag, as_json, verbose):
                   "and the same command continues from it", as_json)
         raise KeyboardInterrupt
     series = {"time": r.time, "force": r.force, "heave": r.heave, "velocity": r.velocity,
-              "wall_time": r.wall_time, "steps": r.steps, "area_range": tuple(r.area_range)}
+              "wall_time": r.wall_time, "steps": r.steps, "area_range": tuple(r.area_range),
+              "split": r.split, "merged": r.merged, "particles_end": r.particles_end}
     if fs.axisymmetric and not 0.5 <= r.area_range[0] <= r.area_range[1] <= 2.0:
         _echo(f"  {tag}: warning: fluid particle areas V/dp^2 reached [{r.area_range[0]:.2f}, {r.area_range[1]:.2f}], "
               "outside [0.5, 2] (radial drift of rings, SPEC section 5b): results near the axis are suspect", as_json)
@@ -167,12 +182,15 @@ def _analyse(case, fs, series, n_analysis, b33):
 
 
 def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33_source, n_periods, boundary,
-            body_refine=None,
+            body_refine=None, remesh=None,
             quarter, dim, dp_sweep, d_over_dp_sweep, bem_file, out, as_json, verbose):
     case = load_case(case_path)
     fh = case.forced_heave
     if dp is not None and d_over_dp is not None:
         raise InputError("--dp and --d-over-dp: give one of them, not both")
+    if remesh and dim != "axi":
+        raise InputError(f"--remesh with --dim {dim}: splitting and merging of rings is for --axisymmetric only "
+                         "(2D and 3D particles keep their area)")
     if dp_sweep and d_over_dp_sweep:
         raise InputError("--dp-sweep and --d-over-dp-sweep: give one of them, not both")
     if alpha is not None and not 0 <= alpha <= 1:
@@ -199,7 +217,7 @@ def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33
     for kind, v in resolutions:
         kw = {"dp": v} if kind == "dp" else {"d_over_dp": v}
         setups.append(forced.setup(case, dim=dim, quarter=quarter, amplitude=amplitude, period=period,
-                                   boundary=boundary, body_refine=body_refine, **kw))
+                                   boundary=boundary, body_refine=body_refine, remesh=remesh, **kw))
     b33_bem = a33_bem = None
     coeffs = None
     if dim != 2:   # 3D and axisymmetric: the whole body, as the BEM sees it
@@ -239,6 +257,8 @@ def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33
         tag = (f"axi_dodp{d_dp:.4g}" if fs.axisymmetric else f"{fs.dim}d_dodp{d_dp:.4g}_{'q' if fs.quarter else 'f'}")
         if fs.body_refine != ForcedHeave.body_refine:   # a body lattice other than the default's
             tag += f"_body{fs.body_refine}"
+        if fs.remesh:
+            tag += "_remesh"
         main_tag = tag + ("_inviscid" if visc_alpha == 0 else f"_alpha{visc_alpha:g}")
         series, snap, path = _one_run(case, fs, visc_alpha, periods, out, main_tag, as_json, verbose)
         b33_for_cd = None
@@ -266,7 +286,9 @@ def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33
                "particle_area_range": list(series["area_range"]),
                "body_volume": fs.body_volume, "body_volume_exact": fs.body_volume_exact,
                "lattice_offsets": fs.offsets, "fluid_left_out": fs.cleared, "wall_force": fs.settings.wall_force,
-               "body_refine": fs.body_refine,
+               "body_refine": fs.body_refine, "remesh": fs.remesh,
+               "rings_split": series.get("split", 0), "rings_merged": series.get("merged", 0),
+               "particles_end": series.get("particles_end", fs.counts["total"]),
                "bem_added_mass": a33_bem, "bem_radiation_damping": b33_bem,
                "published_cd": PUBLISHED_CD.get(case.name)}
         if inv_series is not None:
