@@ -1,12 +1,13 @@
 """Splitting and merging of fluid rings in the axisymmetric mode (wecpipe.remesh, SPEC section 5b)."""
+import json
 import math
 
 import numpy as np
 import pytest
 from click.testing import CliRunner
 
-from wecpipe import forced, remesh, sph
-from wecpipe.cases import CaseError, load_case
+from wecpipe import forced, forced_cli, remesh, sph
+from wecpipe.cases import CaseError, load_case, parse_case
 from wecpipe.cli import cli
 
 DP = 0.01
@@ -70,7 +71,7 @@ def test_a_split_keeps_its_daughters_clear_of_a_wall():
         np.testing.assert_allclose(res.mass[res.kind == 0].sum(), mass[0], rtol=1e-14)
 
 
-def test_remeshed_forced_heave_keeps_the_areas_in_the_band_and_resumes():
+def test_remeshed_forced_heave_keeps_the_areas_in_the_band_and_resumes(tmp_path):
     # cylinder2, axisymmetric, D/dp = 10, three periods. Without splitting and merging, the rings
     # under the body mix radially and the areas leave [0.5, 2]: measured 5 rings outside at
     # t = 2.4 s and 18 at 3.0 s (area 0.19-1.29), 102 of 2595 by 7.2 s (0.07-4.53). With it,
@@ -100,16 +101,46 @@ def test_remeshed_forced_heave_keeps_the_areas_in_the_band_and_resumes():
     np.testing.assert_allclose(np.sum(full.snapshot["mass"][fl]), np.sum(fs.particles.mass[fl0]), rtol=1e-12)
     st = kept["state"]
     assert len(st["x"]) != fs.particles.n   # the particle count had changed by then
-    rest = forced.run(fs, 3, snapshot=False, resume=st)
+    # through the command's checkpoint file, which carries the ring masses and the next pass's time
+    path = tmp_path / ".c.checkpoint.h5"
+    forced_cli._save_checkpoint(path, "key", st)
+    back = forced_cli._load_checkpoint(path, "key", None)
+    assert back["next_remesh"] == st["next_remesh"] and np.array_equal(back["mass"], st["mass"])
+    rest = forced.run(fs, 3, snapshot=False, resume=back)
     assert rest.steps == full.steps and (rest.split, rest.merged) == (full.split, full.merged)
     np.testing.assert_allclose(rest.force, full.force, rtol=0, atol=1e-4 * np.max(np.abs(full.force)))
 
 
 def test_remesh_is_refused_outside_the_axisymmetric_mode(tmp_path):
     case = load_case("cases/cylinder2.toml")
+    assert case.forced_heave.axi_remesh is False   # off unless asked for
+    bad = case.text.replace("[forced_heave]", "[forced_heave]\naxi_remesh = 1")
+    with pytest.raises(CaseError, match="axi_remesh.*true or false"):
+        parse_case(bad, "bad.toml")
+    on = parse_case(case.text.replace("[forced_heave]", "[forced_heave]\naxi_remesh = true"), "on.toml")
+    assert forced.setup(on, dim="axi", d_over_dp=10).remesh and not forced.setup(on, dim=3, d_over_dp=10).remesh
+    assert on.hash != case.hash
     with pytest.raises(CaseError, match="axisymmetric mode"):
         forced.setup(case, dim=2, d_over_dp=10, remesh=True)
     r = CliRunner().invoke(cli, ["forced-heave", "cases/cylinder2.toml", "--dim", "2", "--remesh",
                                  "--out", str(tmp_path / "never")])
     assert r.exit_code == 2 and "--remesh" in r.stderr and len(r.stderr.strip().splitlines()) == 1
     assert not (tmp_path / "never").exists()
+
+
+def test_a_repeated_command_reads_back_the_area_range_and_ring_counts(tmp_path, cyl_case, cyl_nc):
+    # the second call finds the finished run in OUT and reports what the first measured: the
+    # area range (a dataset of /result, which the read-back once missed, reporting (1, 1) and
+    # rewriting the file with it) and the splitting and merging counts
+    case = tmp_path / "c.toml"
+    case.write_text(cyl_case.text)   # cylinder2's body in deep water, with a coarse BEM (seconds)
+    args = ["forced-heave", str(case), "--axisymmetric", "--remesh", "--d-over-dp", "7", "--periods", "2",
+            "--json", "--out", str(tmp_path / "o"), "--bem-file", str(cyl_nc)]
+    first = CliRunner().invoke(cli, args)
+    assert first.exit_code == 0, first.output
+    again = CliRunner().invoke(cli, args)
+    assert again.exit_code == 0 and "not repeated" in again.stderr
+    a, b = json.loads(first.stdout), json.loads(again.stdout)
+    assert a["particle_area_range"] != [1.0, 1.0]   # the relaxation alone moves the areas
+    for k in ("particle_area_range", "rings_split", "rings_merged", "particles_end", "drag_coefficient"):
+        assert b[k] == a[k], k

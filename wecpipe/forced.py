@@ -478,7 +478,8 @@ def run(fs: ForcedHeaveSetup, periods: int, *, progress=None, snapshot=True, eve
                "force_time": ft, "force": ff, "wall_time": prev_wall + _time.perf_counter() - t0,
                "area_range": (min(area[0], lo_), max(area[1], hi_))}
         if fs.remesh:   # the particle set changes: the state carries it (ring masses, kinds)
-            st_.update(mass=np.asarray(arr["mass"])[order], kind=np.asarray(arr["kind"])[order], **remeshed)
+            st_.update(mass=np.asarray(arr["mass"])[order], kind=np.asarray(arr["kind"])[order],
+                       split=remeshed["split"], merged=remeshed["merged"], next_remesh=remeshed["next"])
         return st_
     last_ckpt = [_time.perf_counter()]
 
@@ -491,18 +492,11 @@ def run(fs: ForcedHeaveSetup, periods: int, *, progress=None, snapshot=True, eve
         if checkpoint is not None and _time.perf_counter() - last_ckpt[0] >= checkpoint_every:
             checkpoint(state(s))
             last_ckpt[0] = _time.perf_counter()
-    # splitting and merging (axisymmetric, fs.remesh) between segments of REMESH_PER_PERIOD per
-    # period, from the end of the start-up relaxation on; without it, one segment
-    seg = period / REMESH_PER_PERIOD
-    next_remesh = (max(relax[0] if relax else 0.0, sim.time) // seg + 1) * seg if fs.remesh else math.inf
-    while True:
-        sim = cur["sim"]
-        stop = min(t_end, next_remesh)
-        stats = sph.run(sim, stop, progress=monitor, every=every, callback=callback,
-                        report_every=min(1.0, checkpoint_every) if checkpoint is not None else 1.0)
-        if stats.interrupted or sim.time >= t_end - 1e-12:
-            break
-        next_remesh += seg
+
+    def _remesh_pass(sim):
+        """One splitting and merging pass (remesh.py) between two steps: the simulation is
+        rebuilt from the state when the particle set changed."""
+        remeshed["next"] += seg
         lo_, hi_, _n = sim.area_monitor()
         area[0], area[1] = min(area[0], lo_), max(area[1], hi_)
         arr = sim.arrays()
@@ -512,16 +506,40 @@ def run(fs: ForcedHeaveSetup, periods: int, *, progress=None, snapshot=True, eve
         res = remesh.split_merge(pos, vel, np.asarray(arr["rho"])[order], np.asarray(arr["mass"])[order],
                                  np.asarray(arr["kind"])[order], fs.dp)
         if res.split == 0 and res.merged == 0:
-            continue
+            return
+        new_state = {"x": res.pos[:, 0], "y": res.pos[:, 1], "z": res.pos[:, 2], "vx": res.vel[:, 0],
+                     "vy": res.vel[:, 1], "vz": res.vel[:, 2], "rho": res.rho, "mass": res.mass, "kind": res.kind}
+        nsim = new_sim(_remeshed_set(fs.particles, new_state))
+        nsim.restore(*(np.asarray(new_state[k], dtype=float) for k in STATE_FIELDS), sim.time, sim.steps)
+        # only now, with the new simulation built, does the run take it on
+        cur["prev_t"], cur["prev_f"] = history(sim)
         remeshed["split"] += res.split
         remeshed["merged"] += res.merged
-        cur["prev_t"], cur["prev_f"] = history(sim)
-        snapshot_state = {"x": res.pos[:, 0], "y": res.pos[:, 1], "z": res.pos[:, 2], "vx": res.vel[:, 0],
-                          "vy": res.vel[:, 1], "vz": res.vel[:, 2], "rho": res.rho, "mass": res.mass,
-                          "kind": res.kind}
-        nsim = new_sim(_remeshed_set(fs.particles, snapshot_state))
-        nsim.restore(*(np.asarray(snapshot_state[k], dtype=float) for k in STATE_FIELDS), sim.time, sim.steps)
         cur["sim"] = nsim
+
+    # splitting and merging (axisymmetric, fs.remesh) between segments of REMESH_PER_PERIOD per
+    # period, from the end of the start-up relaxation on; without it, one segment. A resumed run
+    # takes the next pass's time from its state (one saved at a pass's time, before the pass,
+    # would otherwise skip it).
+    seg = period / REMESH_PER_PERIOD
+    if not fs.remesh:
+        remeshed["next"] = math.inf
+    elif resume is None or "next_remesh" not in resume:
+        remeshed["next"] = (max(relax[0] if relax else 0.0, sim.time) // seg + 1) * seg
+    else:
+        remeshed["next"] = float(resume["next_remesh"])
+    while True:
+        sim = cur["sim"]
+        stats = sph.run(sim, min(t_end, remeshed["next"]), progress=monitor, every=every, callback=callback,
+                        report_every=min(1.0, checkpoint_every) if checkpoint is not None else 1.0)
+        if stats.interrupted or sim.time >= t_end - 1e-12:
+            break
+        try:
+            _remesh_pass(sim)
+        except KeyboardInterrupt:   # Ctrl-C during a pass: the state from before it is saved below
+            remeshed["next"] -= seg
+            stats.interrupted = True
+            break
     sim = cur["sim"]
     if stats.interrupted and checkpoint is not None:
         checkpoint(state(sim))

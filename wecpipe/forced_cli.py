@@ -46,6 +46,7 @@ def _save_checkpoint(path, key, state):
                 f.create_dataset("mass", data=np.asarray(state["mass"]))
                 f.create_dataset("kind", data=np.asarray(state["kind"]))
                 f.attrs["split"], f.attrs["merged"] = int(state["split"]), int(state["merged"])
+                f.attrs["next_remesh"] = float(state["next_remesh"])
 
 
 def _load_checkpoint(path, key, n=None):
@@ -65,7 +66,7 @@ def _load_checkpoint(path, key, n=None):
                       wall_time=float(f.attrs["wall_time"]), area_range=tuple(f.attrs["area_range"]))
             if "mass" in f:
                 st.update(mass=f["mass"][:], kind=f["kind"][:], split=int(f.attrs["split"]),
-                          merged=int(f.attrs["merged"]))
+                          merged=int(f.attrs["merged"]), next_remesh=float(f.attrs["next_remesh"]))
             return st
     except (OSError, KeyError):
         return None
@@ -111,7 +112,9 @@ def _cached_run(path, key):
         with h5py.File(path, "r") as f:
             if "result" not in f or f["result"].attrs.get("run_key") != key:
                 return None
-            ar = f["result"].attrs.get("particle_area_range")
+            # a list is written as a dataset of /result (io._write_group); files from before
+            # the area monitor have none
+            ar = f["result"]["particle_area_range"][()] if "particle_area_range" in f["result"] else None
             return {k: f["series"][k][:] for k in ("time", "force", "heave", "velocity")} | {
                 "wall_time": float(f["result"].attrs["wall_time_s"]), "steps": int(f["result"].attrs["steps"]),
                 "area_range": tuple(float(v) for v in ar) if ar is not None else (1.0, 1.0),
