@@ -173,7 +173,8 @@ def _one_run(case, fs, alpha, periods, out, tag, as_json, verbose):
               "split": r.split, "merged": r.merged, "particles_end": r.particles_end}
     if fs.axisymmetric and not 0.5 <= r.area_range[0] <= r.area_range[1] <= 2.0:
         _echo(f"  {tag}: warning: fluid particle areas V/dp^2 reached [{r.area_range[0]:.2f}, {r.area_range[1]:.2f}], "
-              "outside [0.5, 2] (radial drift of rings, SPEC section 5b): results near the axis are suspect", as_json)
+              "outside [0.5, 2] (radial drift of rings, SPEC section 5b): results near the axis are suspect"
+              + ("" if fs.remesh else "; --remesh splits and merges rings to hold them in the band"), as_json)
     return series, r.snapshot, path
 
 
@@ -256,7 +257,7 @@ def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33
         if fs.axisymmetric:
             _echo("  warning: the axisymmetric mode is experimental (README, 'Axisymmetric mode'): the inviscid "
                   "hemisphere matches Capytaine within 2 % at D/dp = 50, but Cd is not yet shown converged in D/dp, "
-                  "near-axis particle areas drift; check Cd against the 3D quarter tank", as_json)
+                  "particle areas drift without --remesh; check Cd against the 3D quarter tank", as_json)
         tag = (f"axi_dodp{d_dp:.4g}" if fs.axisymmetric else f"{fs.dim}d_dodp{d_dp:.4g}_{'q' if fs.quarter else 'f'}")
         if fs.body_refine != ForcedHeave.body_refine:   # a body lattice other than the default's
             tag += f"_body{fs.body_refine}"
