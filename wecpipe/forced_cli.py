@@ -291,8 +291,8 @@ def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33
                "body_volume": fs.body_volume, "body_volume_exact": fs.body_volume_exact,
                "lattice_offsets": fs.offsets, "fluid_left_out": fs.cleared, "wall_force": fs.settings.wall_force,
                "body_refine": fs.body_refine, "remesh": fs.remesh,
-               "rings_split": series.get("split", 0), "rings_merged": series.get("merged", 0),
-               "particles_end": series.get("particles_end", fs.counts["total"]),
+               "rings_split": series["split"], "rings_merged": series["merged"],
+               "particles_end": series["particles_end"],
                "bem_added_mass": a33_bem, "bem_radiation_damping": b33_bem,
                "published_cd": PUBLISHED_CD.get(case.name)}
         if inv_series is not None:

@@ -29,7 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-FLUID = 0
+from .sph import FLUID
 
 
 @dataclass(frozen=True)
@@ -88,8 +88,8 @@ def split_merge(pos, vel, rho, mass, kind, dp, limits: RemeshLimits = RemeshLimi
     along_r = ~along_z & clear(r - off, z) & clear(r + off, z)
     sz, sr = big[along_z], big[along_r]
     oz, orr = off[along_z], off[along_r]
-    d_pos = [pos[sz] - np.column_stack([0 * oz, 0 * oz, oz]), pos[sz] + np.column_stack([0 * oz, 0 * oz, oz]),
-             pos[sr] - np.column_stack([orr, 0 * orr, 0 * orr]), pos[sr] + np.column_stack([orr, 0 * orr, 0 * orr])]
+    ez, er = np.array([0.0, 0.0, 1.0]), np.array([1.0, 0.0, 0.0])
+    d_pos = [pos[sz] - oz[:, None] * ez, pos[sz] + oz[:, None] * ez, pos[sr] - orr[:, None] * er, pos[sr] + orr[:, None] * er]
     rr = pos[sr, 0]
     d_mass = [0.5 * mass[sz], 0.5 * mass[sz], mass[sr] * (rr - orr) / (2 * rr), mass[sr] * (rr + orr) / (2 * rr)]
     d_src = [sz, sz, sr, sr]
