@@ -177,9 +177,13 @@ def test_hydrostatic_tank_2d():
 # Martin & Moyce (1952), n^2 = 2, a = 2.25 in (their figure 3, as tabulated with PySPH's
 # examples): T = t sqrt(2 g / a), Z = front / a.
 MARTIN_MOYCE = np.array([[1.997, 2.292], [2.547, 2.995], [3.345, 4.134]])
+# Koshizuka & Oka (1996), the front of their MPS simulation of the same column (n^2 = 2,
+# instantaneous release; digitised as in PySPH's examples), a numerical reference.
+KO_MPS = np.array([[0.591, 1.205], [0.958, 1.512], [1.381, 1.931], [1.858, 2.480], [2.278, 3.004],
+                   [2.451, 3.251]])
 
 
-def dam_break_front(a=0.1, n_across=20):
+def dam_break_front(times, a=0.1, n_across=20):
     dim = 2
     dp = a / n_across
     st = sph.SolverSettings(dim=dim, dp=dp, c0=20 * math.sqrt(9.81 * 2 * a), lo=(0, 0, 0), hi=(6 * a, 0, 3 * a))
@@ -189,21 +193,26 @@ def dam_break_front(a=0.1, n_across=20):
     ps = sph.assemble([(fl, 0, -1), (wa, 1, -1)], dp, dim, 1000.0, 9.81, st.eos_b, 2 * a)
     sim = sph.make_simulation(st, ps)
     scale = math.sqrt(2 * 9.81 / a)
-    out = []
-    for t_star, _ in MARTIN_MOYCE:
+    out = {}
+    for t_star in sorted(times):
         sph.run(sim, t_star / scale)
         arr = sim.arrays()
         f = arr["kind"] == 0
-        out.append(arr["x"][f].max() / a)
-    return np.array(out)
+        out[t_star] = arr["x"][f].max() / a
+    return out
 
 
-def test_dam_break_front_martin_moyce():
-    # coarse (20 particles across the column): within 12 % of the experiment for T >= 2.
-    # The experiment's gate takes a finite time to lift, so its front lags any
-    # instantaneous-release model early on; the benchmark runs finer.
-    z = dam_break_front()
-    np.testing.assert_allclose(z, MARTIN_MOYCE[:, 1], rtol=0.12)
+def test_dam_break_front_martin_moyce_and_mps():
+    front = dam_break_front(list(MARTIN_MOYCE[:, 0]) + list(KO_MPS[:, 0]))
+    # Against the experiment, coarse (20 particles across the column): within 12 % for T >= 2
+    # (measured 7-10 %). The experiment's gate takes a finite time to lift, so its front lags any
+    # instantaneous-release model early on (13 % at T = 1.2); the benchmark runs finer.
+    np.testing.assert_allclose([front[t] for t in MARTIN_MOYCE[:, 0]], MARTIN_MOYCE[:, 1], rtol=0.12)
+    # Against another model of the same instantaneous release, raw, from T = 0.6 on: within 7 %.
+    # Measured -5.6 to -1.4 % at this resolution, 2.6 % at 40 and 2.1 % at 80 particles across
+    # (benchmarks/bench_dambreak2d.json); a front 7 % slow or fast at T = 0.6-2.5 means the
+    # collapse itself (gravity, pressure, wall friction) has changed, not the release.
+    np.testing.assert_allclose([front[t] for t in KO_MPS[:, 0]], KO_MPS[:, 1], rtol=0.07)
 
 
 def test_instability_is_reported_with_particle_and_cause():
