@@ -3,7 +3,7 @@ builds an SPH case, takes 20 warm-up steps, times `steps` more three times and p
 line with the fastest; with --until T it times instead the whole run from t = 0 to T (once).
 
     python benchmarks/_time_steps.py CASE.toml|- STEPS [DP] [--no-reuse] [--skin S] [--until T]
-    (- : case text on stdin; S: the lists' skin in units of h)
+    (- : case text on stdin; S: the lists' skin in units of h, or auto)
 
 The neighbour lists serve several stages while the particles drift little, so the cost per
 step depends on the flow: `list_reuse_fraction` says what share of the timed stages reused them.
@@ -25,7 +25,7 @@ def main():
     ap.add_argument("steps", type=int)
     ap.add_argument("dp", type=float, nargs="?")
     ap.add_argument("--no-reuse", action="store_true")
-    ap.add_argument("--skin", type=float)
+    ap.add_argument("--skin", help='skin in units of h, or "auto"')
     ap.add_argument("--until", type=float)
     args = ap.parse_args()
     case = parse_sph_case(sys.stdin.read(), "<stdin>") if args.case == "-" else load_sph_case(args.case)
@@ -35,7 +35,7 @@ def main():
     if args.no_reuse:
         st = dataclasses.replace(st, reuse_lists=False)
     if args.skin is not None:
-        st = dataclasses.replace(st, list_skin=args.skin)
+        st = dataclasses.replace(st, list_skin=args.skin if args.skin == "auto" else float(args.skin))
     case = dataclasses.replace(case, settings=st)
     ps = build_particles(case)
     sim = sph.make_simulation(case.settings, ps)
@@ -60,7 +60,7 @@ def main():
         steps = args.steps
     print(json.dumps({"particles": ps.n, "fluid": ps.count(sph.FLUID), "steps": steps, "wall_s": wall,
                       "particle_steps_per_s": ps.n * steps / wall, "list_reuse_fraction": reuses / (2 * steps),
-                      "simulated_time_s": sim.time,
+                      "simulated_time_s": sim.time, "list_skin_end": sim.list_skin_now,
                       "peak_rss_bytes": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024}))
 
 

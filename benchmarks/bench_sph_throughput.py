@@ -11,7 +11,8 @@ so the cost of a step depends on the flow: the 40-step windows right after the g
 (slow flow: most stages reuse the lists) give the lower bound of the cost; --whole-run DP also
 times the whole 3D dam break (t = 0 to 1 s, 2 threads) at that dp with the lists reused and with
 a fresh search at every stage, the figure to compare with other codes' run times; --skins
-times the whole run at each of these list skins (in units of h; the core's default is 0.05) and
+times the whole run at each of these list skins (in units of h, or auto: chosen at each gather from the
+drift rate, the default since issue 3's last session; before it the default was 0.05) and
 --no-fresh leaves out the run without lists; --whole-threads runs each whole-run variant
 with these OpenMP thread counts (default 2).
 
@@ -73,7 +74,8 @@ for geom, (case, dps) in (runs.items() if args.only != "whole" else []):
 whole = []
 if args.whole_run and args.only != "windows":
     case = runs["3d"][0]
-    variants = [(True, float(v)) for v in args.skins.split(",")] + ([] if args.no_fresh else [(False, None)])
+    variants = ([(True, v if v == "auto" else float(v)) for v in args.skins.split(",")]
+                + ([] if args.no_fresh else [(False, None)]))
     threads_list = [int(v) for v in args.whole_threads.split(",")]
     for (reuse, skin), threads in ((v, t) for v in variants for t in threads_list):
         env = dict(os.environ, OMP_NUM_THREADS=str(threads))
@@ -83,7 +85,8 @@ if args.whole_run and args.only != "windows":
         res = json.loads(r.stdout.strip().splitlines()[-1])
         res.update(dp=args.whole_run, threads=threads, reuse_lists=reuse, list_skin=skin,
                    steps_per_s=res["steps"] / res["wall_s"])
-        how = f"reused (skin {skin:g} h)" if reuse else "fresh every stage"
+        how = ("reused (skin auto, " + f"{res['list_skin_end']:.3g} h at the end)" if skin == "auto"
+               else f"reused (skin {skin:g} h)") if reuse else "fresh every stage"
         print(f"3d whole run to t = {res['simulated_time_s']:.2f} s, dp = {args.whole_run:g} m, {threads} "
               f"thread{'s' if threads > 1 else ''}, {res['particles']} "
               f"particles, lists {how}: {res['steps']} steps in "
@@ -94,8 +97,8 @@ if args.whole_run and args.only != "windows":
 def whole_key(r):
     """A whole-run row's dp, list setting and threads (rows written before list_skin existed used
     0.05 h; all rows before --whole-threads ran on 2 threads)."""
-    return (r.get("dp"), bool(r.get("reuse_lists")), r.get("list_skin") or (0.05 if r.get("reuse_lists") else 0.0),
-            r.get("threads", 2))
+    skin = r.get("list_skin") or (0.05 if r.get("reuse_lists") else 0.0)
+    return (r.get("dp"), bool(r.get("reuse_lists")), -1.0 if skin == "auto" else skin, r.get("threads", 2))
 
 
 old_json = read("bench_sph_throughput")   # a partial run (--only) keeps the other part's figures

@@ -169,13 +169,16 @@ def cost_estimate(doc):
             est["runs"].append({"case": name, "d_over_dp": n, "particles": parts, "steps": st,
                                 "wall_time_s": cps * parts * st})
     if len(rows2) >= 2:
+        # wall time per simulated period (the rows may have run different numbers of periods)
         a, b = sorted(rows2, key=lambda r: r["d_over_dp"])[-2:]
-        est["measured_exponent"] = math.log(b["wall_time_s"] / a["wall_time_s"]) / math.log(b["d_over_dp"] / a["d_over_dp"])
+        wa, wb = (r["wall_time_s"] / (r.get("periods") or 1) for r in (a, b))
+        est["measured_exponent"] = math.log(wb / wa) / math.log(b["d_over_dp"] / a["d_over_dp"])
     for r in est["runs"]:
         print(f"estimate: {r['case']} {dim}D D/dp = {r['d_over_dp']}: {r['particles']:.3g} particles, "
               f"{r['steps']:.3g} steps, {r['wall_time_s'] / 3600:.3g} h", flush=True)
     if "measured_exponent" in est:
-        print(f"measured: wall time ~ (D/dp)^{est['measured_exponent']:.2f} between the two finest cylinder2 runs")
+        print(f"measured: wall time per period ~ (D/dp)^{est['measured_exponent']:.2f} between the two finest "
+              "cylinder2 runs")
     return est
 
 

@@ -89,6 +89,8 @@ PYBIND11_MODULE(_core, m) {
         .def_readwrite("relax_until", &Params::relax_until).def_readwrite("relax_rate", &Params::relax_rate)
         .def_readwrite("reuse_lists", &Params::reuse_lists)
         .def_readwrite("list_skin", &Params::list_skin)
+        .def_readwrite("list_skin_auto", &Params::list_skin_auto)
+        .def_readwrite("list_skin_max", &Params::list_skin_max)
         .def_readwrite("axi_momentum", &Params::axi_momentum)
         .def_readwrite("wall_force", &Params::wall_force)
         .def("set_domain", [](Params& p, std::array<double, 3> lo, std::array<double, 3> hi, std::array<bool, 3> per) {
@@ -142,6 +144,7 @@ PYBIND11_MODULE(_core, m) {
         .def_readonly("dt_last", &Simulation::dt_last)
         .def_readonly("dt_warnings", &Simulation::dt_warnings)
         .def_readonly("list_reuses", &Simulation::list_reuses)
+        .def_property_readonly("list_skin_now", &Simulation::list_skin_now)
         .def_property_readonly("eos_b", &Simulation::eos_b)
         .def_property_readonly("size", &Simulation::size)
         .def("arrays", [](const Simulation& s) {

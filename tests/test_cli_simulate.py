@@ -8,7 +8,7 @@ import pytest
 from click.testing import CliRunner
 
 from wecpipe.cli import cli
-from wecpipe.simulate import load_sph_case
+from wecpipe.simulate import load_sph_case, parse_sph_case
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -64,12 +64,19 @@ def test_shipped_sph_cases_parse(name):
     assert c.name == name
 
 
+@pytest.mark.parametrize("skin,expect", [(None, "auto"), ('"auto"', "auto"), ("0.1", 0.1)])
+def test_list_skin_is_auto_by_default_or_the_number_given(skin, expect):
+    text = TINY if skin is None else TINY.replace("dim = 2", f"dim = 2\nlist_skin = {skin}")
+    assert parse_sph_case(text, "tiny.toml").settings.list_skin == expect
+
+
 @pytest.mark.parametrize("edit,match", [
     (("dp = 0.025", "dp = -1"), "solver.dp = -1.0: must be > 0"),
     (("hi = [0.4, 0.0, 0.2]", "hi = [0.5, 0.0, 0.2]"), "must lie inside the tank"),
     (("dim = 2", "dim = 4"), "solver.dim = 4: must be one of"),
     (("end_time = 0.05", "end_time = 0"), "run.end_time = 0.0: must be > 0"),
     (("dim = 2", "dim = 2\nlist_skin = -0.1"), "solver.list_skin = -0.1: must be >= 0"),
+    (("dim = 2", "dim = 2\nlist_skin = \"wide\""), "solver.list_skin = 'wide': must be a number"),
 ])
 def test_simulate_bad_input(tmp_path, edit, match):
     case = tmp_path / "bad.toml"

@@ -50,12 +50,12 @@ def test_neighbour_search_equals_brute_force(dim, periodic):
     assert cell.sum() > 0
 
 
-def _dam_break(dim, dp, reuse_lists=True, boundary="dbc"):
+def _dam_break(dim, dp, reuse_lists=True, boundary="dbc", list_skin="auto"):
     """A small dam break (column 0.1 x 0.2 m, 3D 0.1 m wide) with DBC (or mDBC) walls."""
     a = 0.1
     hi = (6 * a, a if dim == 3 else 0.0, 3 * a)
     st = sph.SolverSettings(dim=dim, dp=dp, c0=20 * math.sqrt(9.81 * 2 * a), lo=(0, 0, 0), hi=hi,
-                            reuse_lists=reuse_lists, boundary=boundary)
+                            reuse_lists=reuse_lists, boundary=boundary, list_skin=list_skin)
     lay = sph.wall_layers(dp, dim)
     fl = sph.lattice((0, 0, 0), (a, hi[1], 2 * a), dp, dim)
     wa = sph.box_walls((0, 0, 0), hi, dp, dim, lay)
@@ -96,6 +96,30 @@ def test_stored_neighbour_lists_give_the_state_of_fresh_searches(dim, boundary):
     for k, v in runs[0][1].items():
         np.testing.assert_allclose(v, runs[1][1][k], rtol=1e-9, atol=1e-9 * np.abs(runs[1][1][k]).max(),
                                    err_msg=k)
+
+
+def test_the_auto_skin_widens_in_a_fast_flow_and_keeps_the_state():
+    # list_skin = "auto" (the default) picks the skin at each gather from the drift rate the
+    # last lists saw, between 0.05 and 0.3 h (Simulation::choose_skin). In the collapsing column
+    # (2D, 1500 steps to t = 0.076 s, the front at about 1.4 m/s = 0.035 c0) it chose 0.185 h
+    # when this was written: it must be well above the least (0.08 h) and below the cap. The
+    # lists are then gathered afresh at most half as often as with the fixed 0.05 h (measured
+    # 109 against 304 times), and the state stays that of fresh searches at every stage to
+    # round-off (1e-9, as above: only the order of the sums differs).
+    sims = {k: _dam_break(2, 0.005, **kw) for k, kw in
+            (("auto", {}), ("fixed", {"list_skin": 0.05}), ("fresh", {"reuse_lists": False}))}
+    for sim in sims.values():
+        for _ in range(1500):
+            sim.step()
+    assert 0.08 < sims["auto"].list_skin_now < 0.3
+    assert sims["fixed"].list_skin_now == pytest.approx(0.05)
+    gathers = {k: 2 * s.steps - s.list_reuses for k, s in sims.items()}
+    assert gathers["fresh"] == 3000 and 2 * gathers["auto"] <= gathers["fixed"]
+    arr = {k: s.arrays() for k, s in sims.items()}
+    for k in ("x", "z", "vx", "vz", "rho"):
+        ref = arr["fresh"][k][np.argsort(arr["fresh"]["id"])]
+        got = arr["auto"][k][np.argsort(arr["auto"]["id"])]
+        np.testing.assert_allclose(got, ref, rtol=1e-9, atol=1e-9 * np.abs(ref).max(), err_msg=k)
 
 
 def _lattice_box(dim, dp, n_side, periodic=(True, True, True)):

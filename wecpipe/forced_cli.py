@@ -372,7 +372,7 @@ def _write_run(case, fs, series, snap, co, fit, alpha, periods, n_analysis, row,
             body &= np.abs(snap["y"] - (0.5 * fs.dp if fs.quarter else 0.0)) < 0.51 * fs.dp
         fig = plots.vorticity_figure({"x": snap["x"], "z": snap["z"], "w": wy, "slice": sel, "body": body,
                                       "wmax": max(wmax, 1e-9)},
-                                     f"{case.name}: vorticity in the slice through the axis at the end of the run")
+                                     f"{case.name}: vorticity through the axis, t = {t[-1]:.3g} s (end of the run)")
         p = out / f"{case.name}_fh_{tag}_vorticity.png"
         io.save_figure(fig, p)
         plots.close(fig)

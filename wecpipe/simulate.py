@@ -92,7 +92,14 @@ def parse_sph_case(text: str, fname: str = "<case>") -> SphCase:
     cfl = s.number("cfl", 0.2, gt=0, le=0.5)
     boundary = s.choice("boundary", "dbc", ("dbc", "mdbc"))
     wall_force = s.choice("wall_force", sph.SolverSettings.wall_force, tuple(sph.WALL_FORCE))
-    skin = s.number("list_skin", sph.SolverSettings.list_skin, ge=0, le=1)
+    if s.table.get("list_skin", "auto") == "auto":
+        s.used.add("list_skin")
+        skin = "auto"
+    else:
+        try:
+            skin = s.number("list_skin", None, ge=0, le=1)
+        except CaseError as e:
+            raise CaseError(f'{e} (or "auto", the default)') from None
     s.finish()
     s = _Section(fname, "run", raw.get("run"))
     end_time = s.number("end_time", gt=0, unit="s", required=True)

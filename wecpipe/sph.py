@@ -29,6 +29,8 @@ DIFFUSION = {"none": 0, "molteni": 1, "fourtakas": 2}
 AXI_MOMENTUM = {"ring": 0, "blend": 1, "area": 2, "ring_uncorrected": 3}
 # mDBC fluid-wall pressure force: along the wall normal or the pair line (Params::wall_force)
 WALL_FORCE = {"pair": 0, "normal": 1}
+# list_skin = "auto": the range [least, most] of the chosen skin, in units of h
+LIST_SKIN_AUTO = (0.05, 0.3)
 
 
 AXI_COEFH = 1.2   # axisymmetric runs: h = 1.2 sqrt(2) dp (with 1.0, about 25 neighbours, the J0 sloshing
@@ -198,7 +200,9 @@ class SolverSettings:
     axisymmetric: bool = False   # dim 2 as the meridian plane (r = x >= 0, z), SPEC section 5b
     relax: tuple = ()            # (until [s], rate [1/s]): start-up relaxation of all fluid velocities
     reuse_lists: bool = True     # neighbour lists (to 2h + skin) serve later stages and steps while valid
-    list_skin: float = 0.05      # that skin in units of h
+    # that skin in units of h, or "auto": chosen again at each gather from the drift rate, in
+    # [0.05, 0.3] h (Simulation::choose_skin; about 0.05 h in forced heave, 0.15-0.2 h in a dam break)
+    list_skin: float | str = "auto"
     # axisymmetric [AX-2]: "ring" (corrected ring form), "ring_uncorrected", "blend" (the
     # uncorrected form blended to the area form within 2h of the axis), "area" (README, Axisymmetric)
     axi_momentum: str = "ring"
@@ -245,9 +249,13 @@ def make_simulation(settings: SolverSettings, particles: ParticleSet):
     if settings.relax:
         p.relax_until, p.relax_rate = (float(v) for v in settings.relax)
     p.reuse_lists = bool(settings.reuse_lists)
-    if not 0.0 <= settings.list_skin <= 1.0:   # a negative skin would drop pairs within 2h
-        raise ValueError(f"list_skin = {settings.list_skin!r}: must be in [0, 1] (units of h)")
-    p.list_skin = float(settings.list_skin)
+    if settings.list_skin == "auto":
+        p.list_skin, p.list_skin_max, p.list_skin_auto = LIST_SKIN_AUTO + (True,)
+    elif (isinstance(settings.list_skin, str) or isinstance(settings.list_skin, bool)
+          or not 0.0 <= settings.list_skin <= 1.0):   # a negative skin would drop pairs within 2h
+        raise ValueError(f"list_skin = {settings.list_skin!r}: must be \"auto\" or in [0, 1] (units of h)")
+    else:
+        p.list_skin, p.list_skin_auto = float(settings.list_skin), False
     if settings.axi_momentum not in AXI_MOMENTUM:
         raise ValueError(f"axi_momentum = {settings.axi_momentum!r}: must be one of {', '.join(AXI_MOMENTUM)}")
     p.axi_momentum = AXI_MOMENTUM[settings.axi_momentum]

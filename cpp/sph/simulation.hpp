@@ -87,6 +87,10 @@ struct Params {
     // every stage sorts and gathers afresh; the results are the same, the tests compare them)
     bool reuse_lists = true;
     double list_skin = 0.05;   // the skin, in units of h (measured: benchmarks/bench_sph_throughput.py --skins)
+    // choose the skin again at each gather, in [list_skin, list_skin_max] h, from the drift rate
+    // the last lists saw (Simulation::choose_skin); off: list_skin throughout
+    bool list_skin_auto = false;
+    double list_skin_max = 0.3;
 };
 
 // Prescribed rigid-body motion: displacement and velocity tabulated in time (linear interpolation).
@@ -208,8 +212,8 @@ public:
         // forces at t^n: the lists (and cell order) of an earlier stage serve while every
         // particle is within half the skin of where it was when they were gathered
         const bool reuse0 = lists_reusable();
-        if (reuse0) ++list_reuses;
-        else sort();
+        if (reuse0) { ++list_reuses; ++stages_on_lists_; }
+        else { choose_skin(); sort(); }
         if (mdbc) boundary_pass(reuse0);
         interact(false, reuse0);
         double dt = time_step();
@@ -232,8 +236,8 @@ public:
         // forces at t^{n+1/2}: likewise
         stale_margin_ = grid_margin();
         const bool reuse = lists_reusable();
-        if (reuse) { refresh_pair_mass(); ++list_reuses; }
-        else sort();
+        if (reuse) { refresh_pair_mass(); ++list_reuses; ++stages_on_lists_; }
+        else { choose_skin(); sort(); }
         if (mdbc) boundary_pass(reuse);
         interact(true, reuse);
         record_body_forces(time + h2);
@@ -365,6 +369,7 @@ public:
     }
     void compute_rates() { sort(); interact(false); }
     std::int64_t list_reuses = 0;   // stages that reused stored neighbour lists (no sort, no search)
+    double list_skin_now() const { return list_skin() / p.h; }   // the stored lists' skin [h]
 
     // Precision study (issue 3): the fluid rates of [SPH-2]..[SPH-5] at the current state in
     // double (the solver's pass) and again with every pair term in float (positions kept in
@@ -431,6 +436,8 @@ private:
     // grid_margin() whenever positions moved without a sort (after the predictor, at the end of a
     // step; 0 after a sort): the searches read it instead of repeating the O(N) pass per point
     double stale_margin_ = 0.0;
+    double skin_ = 0.0;               // the skin of the stored lists (0: Params::list_skin)
+    std::int64_t stages_on_lists_ = 0;   // stages the stored lists have served since they were gathered
     // the stored lists hold every pair within 2h now: no particle (nor ghost node, which moves
     // with its particle) drifted by more than half the skin since they were gathered
     bool lists_reusable() const {
@@ -501,7 +508,27 @@ private:
     // dt/2 |v| <= 0.01 h ([SPH-7]: dt <= 0.2 h / (10 |v|)), so the lists last at least a step in
     // the fastest flows and tens of steps where |v| << c0 / 10 (forced heave: about 0.01 c0);
     // step() checks the drift at every stage. The skin pairs (r > 2h) add exact zeros.
-    double list_skin() const { return p.list_skin * p.h; }
+    double list_skin() const { return skin_ > 0.0 ? skin_ : p.list_skin * p.h; }
+
+    // Params::list_skin_auto: the skin for the lists about to be gathered. A skin s keeps lists
+    // for L = s / (2 delta) stages, delta the largest drift per stage, and widens the pair loop
+    // by (1 + s / 2h)^dim; per stage a run pays about P (1 + s/2h)^dim + G / L, P a pair pass
+    // over 2h and G a sort and gather. The least cost is at s^2 (1 + s/2h)^(dim - 1) =
+    // (4 / dim) (G / P) delta h; with G / P = 4 (the 3D dam break's whole runs at 0.05 and 0.1 h
+    // give 4.2) the skin is sqrt((16 / dim) delta h) / (1 + s/2h)^((dim - 1)/2), in
+    // [list_skin, list_skin_max] h. delta is read off the lists being dropped: the drift
+    // (stale_margin_) over the stages they served. Lists dropped for another reason (a sort
+    // from outside, restore) keep the skin. Deterministic: it depends on the state only.
+    void choose_skin() {
+        if (p.list_skin_auto && lists_.valid) {
+            const double delta = stale_margin_ / static_cast<double>(stages_on_lists_ + 1);
+            const double h = p.h, lo = p.list_skin * h, hi = std::max(p.list_skin_max * h, lo);
+            double s = std::sqrt(16.0 / p.dim * delta * h);
+            s /= std::pow(1.0 + 0.5 * s / h, 0.5 * (p.dim - 1));   // one fixed-point pass of the factor
+            skin_ = std::min(std::max(s, lo), hi);
+        }
+        stages_on_lists_ = 0;
+    }
 
     template <class F>
     void for_neighbours(std::int64_t a, F&& f) const { for_neighbours(a, false, f); }
