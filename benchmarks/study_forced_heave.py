@@ -114,9 +114,12 @@ def plot(out, path):
         ax[k].set_title(f"sphere, inviscid: {label.split()[0]}")
         ax[k].legend(fontsize=8)
     for name, rows in out["cd"].items():
-        ax[2].errorbar([r["d_over_dp"] for r in rows], [r["drag_coefficient"] for r in rows],
-                       yerr=[r["spread"].get("drag_coefficient", 0) for r in rows], fmt="o-", capsize=3,
-                       label=f"{name} ({out['dim']}D)")
+        # one series per body lattice (rows from before body_refine ran with the body at dp)
+        for k in sorted({r.get("body_refine") or 1 for r in rows}):
+            sub = sorted((r for r in rows if (r.get("body_refine") or 1) == k), key=lambda r: r["d_over_dp"])
+            ax[2].errorbar([r["d_over_dp"] for r in sub], [r["drag_coefficient"] for r in sub],
+                           yerr=[r["spread"].get("drag_coefficient", 0) for r in sub], fmt="o-", capsize=3,
+                           label=f"{name} ({out['dim']}D), body dp/{k}")
         if rows and rows[0].get("published_cd"):
             ax[2].axhline(rows[0]["published_cd"], ls="--", lw=1, label=f"{name}: published SPH")
     ax[2].set_xlabel("D/dp")
