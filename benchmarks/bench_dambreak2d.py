@@ -45,6 +45,7 @@ KO_MPS = np.array([[0.000, 1.002], [0.227, 1.019], [0.416, 1.091], [0.591, 1.205
                    [0.958, 1.512], [1.095, 1.637], [1.226, 1.771], [1.381, 1.931], [1.536, 2.100],
                    [1.684, 2.268], [1.858, 2.480], [2.043, 2.707], [2.278, 3.004], [2.451, 3.251],
                    [2.604, 3.481], [2.752, 3.700], [2.943, 3.997]])
+TO_2_5 = MM[:, 0] <= 2.5   # the points up to T = 2.5, the range of issue 3's target
 DT_STAR = 0.025   # sampling of the SPH front in T (linear interpolation between samples)
 
 
@@ -65,7 +66,6 @@ def analyse(ts, zs):
     def front(t_star):
         return np.interp(t_star, ts, zs)
 
-    sel = MM[:, 0] <= 2.5
     z = front(MM[:, 0])
     err = z / MM[:, 1] - 1
     fit = minimize_scalar(lambda s: float(np.sum((front(MM[:, 0] - s) / MM[:, 1] - 1) ** 2)),
@@ -76,9 +76,9 @@ def analyse(ts, zs):
     m_25 = m_all & (KO_MPS[:, 0] <= 2.5)
     err_m = front(KO_MPS[:, 0]) / KO_MPS[:, 1] - 1
     return {"T": MM[:, 0], "Z_sph": z, "Z_ref": MM[:, 1], "relative_error": err,
-            "max_abs_error_T_le_2_5": float(np.abs(err[sel]).max()),
+            "max_abs_error_T_le_2_5": float(np.abs(err[TO_2_5]).max()),
             "fitted_offset_T0": shift, "relative_error_offset": err_s,
-            "max_abs_error_offset_T_le_2_5": float(np.abs(err_s[sel]).max()),
+            "max_abs_error_offset_T_le_2_5": float(np.abs(err_s[TO_2_5]).max()),
             "mps": {"reference": "Koshizuka & Oka (1996), MPS simulation", "T": KO_MPS[m_all, 0],
                     "relative_error": err_m[m_all],
                     "max_abs_error_T_le_2_5": float(np.abs(err_m[m_25]).max()),
@@ -118,7 +118,6 @@ if args.reanalyse:
         out["runs"].append(r)
     write("bench_dambreak2d", out)
     sys.exit(0)
-sel = MM[:, 0] <= 2.5
 for n in [int(v) for v in args.n.split(",")]:
     for boundary in ("dbc", "mdbc"):
         dp = a / n
@@ -142,7 +141,7 @@ for n in [int(v) for v in args.n.split(",")]:
         other = {}
         for k, name in ((1, "contiguous"), (2, "two_layer")):
             e = np.interp(MM[:, 0], ts, fr[:, k]) / MM[:, 1] - 1
-            other[name] = {"relative_error": e, "max_abs_error_T_le_2_5": float(np.abs(e[sel]).max()),
+            other[name] = {"relative_error": e, "max_abs_error_T_le_2_5": float(np.abs(e[TO_2_5]).max()),
                            "Z": fr[:, k]}
         row = {"n_across": n, "boundary": boundary, "particles": ps.n, **analyse(ts, fr[:, 0]),
                "front_series": {"T": ts, "Z": fr[:, 0]}, "other_fronts": other,

@@ -251,8 +251,8 @@ def make_simulation(settings: SolverSettings, particles: ParticleSet):
     p.reuse_lists = bool(settings.reuse_lists)
     if settings.list_skin == "auto":
         p.list_skin, p.list_skin_max, p.list_skin_auto = LIST_SKIN_AUTO + (True,)
-    elif (isinstance(settings.list_skin, str) or isinstance(settings.list_skin, bool)
-          or not 0.0 <= settings.list_skin <= 1.0):   # a negative skin would drop pairs within 2h
+    elif isinstance(settings.list_skin, (str, bool)) or not 0.0 <= settings.list_skin <= 1.0:
+        # a negative skin would drop pairs within 2h
         raise ValueError(f"list_skin = {settings.list_skin!r}: must be \"auto\" or in [0, 1] (units of h)")
     else:
         p.list_skin, p.list_skin_auto = float(settings.list_skin), False

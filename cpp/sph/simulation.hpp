@@ -169,6 +169,7 @@ public:
         kernel = Kernel(p.h, p.dim);
         b_eos_ = p.c0 * p.c0 * p.rho0 / 7.0;
         eta2_ = 0.01 * p.h * p.h;
+        skin_ = p.list_skin * p.h;
         // cells of h, up to three each side: rows are cut to the search radius (neighbours.hpp),
         // which may exceed 2h by the grid's staleness (grid_margin) and the list skin
         grid.setup(p.lo, p.hi, p.h, p.periodic, p.dim, 3);
@@ -212,7 +213,7 @@ public:
         // forces at t^n: the lists (and cell order) of an earlier stage serve while every
         // particle is within half the skin of where it was when they were gathered
         const bool reuse0 = lists_reusable();
-        if (reuse0) { ++list_reuses; ++stages_on_lists_; }
+        if (reuse0) ++list_reuses;
         else { choose_skin(); sort(); }
         if (mdbc) boundary_pass(reuse0);
         interact(false, reuse0);
@@ -236,7 +237,7 @@ public:
         // forces at t^{n+1/2}: likewise
         stale_margin_ = grid_margin();
         const bool reuse = lists_reusable();
-        if (reuse) { refresh_pair_mass(); ++list_reuses; ++stages_on_lists_; }
+        if (reuse) { refresh_pair_mass(); ++list_reuses; }
         else { choose_skin(); sort(); }
         if (mdbc) boundary_pass(reuse);
         interact(true, reuse);
@@ -436,8 +437,8 @@ private:
     // grid_margin() whenever positions moved without a sort (after the predictor, at the end of a
     // step; 0 after a sort): the searches read it instead of repeating the O(N) pass per point
     double stale_margin_ = 0.0;
-    double skin_ = 0.0;               // the skin of the stored lists (0: Params::list_skin)
-    std::int64_t stages_on_lists_ = 0;   // stages the stored lists have served since they were gathered
+    double skin_ = 0.0;               // the skin of the stored lists [m] (set in the constructor, choose_skin)
+    std::int64_t reuses_at_gather_ = 0;   // list_reuses when the stored lists were gathered
     // the stored lists hold every pair within 2h now: no particle (nor ghost node, which moves
     // with its particle) drifted by more than half the skin since they were gathered
     bool lists_reusable() const {
@@ -508,7 +509,7 @@ private:
     // dt/2 |v| <= 0.01 h ([SPH-7]: dt <= 0.2 h / (10 |v|)), so the lists last at least a step in
     // the fastest flows and tens of steps where |v| << c0 / 10 (forced heave: about 0.01 c0);
     // step() checks the drift at every stage. The skin pairs (r > 2h) add exact zeros.
-    double list_skin() const { return skin_ > 0.0 ? skin_ : p.list_skin * p.h; }
+    double list_skin() const { return skin_; }
 
     // Params::list_skin_auto: the skin for the lists about to be gathered. A skin s keeps lists
     // for L = s / (2 delta) stages, delta the largest drift per stage, and widens the pair loop
@@ -521,13 +522,14 @@ private:
     // from outside, restore) keep the skin. Deterministic: it depends on the state only.
     void choose_skin() {
         if (p.list_skin_auto && lists_.valid) {
-            const double delta = stale_margin_ / static_cast<double>(stages_on_lists_ + 1);
+            // the stages the lists served, and this one that found them stale
+            const double delta = stale_margin_ / static_cast<double>(list_reuses - reuses_at_gather_ + 1);
             const double h = p.h, lo = p.list_skin * h, hi = std::max(p.list_skin_max * h, lo);
             double s = std::sqrt(16.0 / p.dim * delta * h);
             s /= std::pow(1.0 + 0.5 * s / h, 0.5 * (p.dim - 1));   // one fixed-point pass of the factor
             skin_ = std::min(std::max(s, lo), hi);
         }
-        stages_on_lists_ = 0;
+        reuses_at_gather_ = list_reuses;
     }
 
     template <class F>
