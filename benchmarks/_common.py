@@ -2,6 +2,8 @@
 import json
 import os
 import platform
+import subprocess
+import sys
 import time
 from pathlib import Path
 
@@ -45,3 +47,28 @@ def best_of(fn, n=5):
         fn()
         ts.append(time.perf_counter() - t0)
     return min(ts)
+
+
+class CliFailed(Exception):
+    """A wecpipe command exited non-zero; the message is its last stderr line when that was
+    captured, else its exit status."""
+
+
+def cli_json(args, capture_stderr=False):
+    """Run `wecpipe ARGS` with this Python from the repository root (the command is echoed) and
+    return the JSON object of its last non-empty stdout line: with --json the CLI prints that
+    object last; anything printed before it is shown, not parsed. Progress on stderr passes
+    through to the terminal unless capture_stderr. A non-zero exit raises CliFailed."""
+    args = [str(a) for a in args]
+    print("$ wecpipe " + " ".join(args), flush=True)
+    p = subprocess.run([sys.executable, "-m", "wecpipe.cli", *args], cwd=ROOT, stdout=subprocess.PIPE,
+                       stderr=subprocess.PIPE if capture_stderr else None, text=True)
+    if p.returncode != 0:
+        err = (p.stderr or "").strip().splitlines()
+        raise CliFailed(err[-1] if err else f"exit status {p.returncode}")
+    lines = [ln for ln in p.stdout.splitlines() if ln.strip()]
+    if not lines:
+        raise CliFailed("no JSON object on stdout")
+    if len(lines) > 1:
+        print("(stdout before the JSON: " + repr("\n".join(lines[:-1])[:500]) + ")", flush=True)
+    return json.loads(lines[-1])

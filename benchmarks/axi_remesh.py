@@ -17,11 +17,9 @@ Writes benchmarks/axi_remesh.json.
 from __future__ import annotations
 
 import argparse
-import json
-import subprocess
-import sys
+from pathlib import Path
 
-from _common import HERE, ROOT, read, write
+from _common import ROOT, CliFailed, cli_json, read, write
 
 FIELDS = ("added_mass", "radiation_damping", "drag_coefficient", "spread", "per_period", "particles",
           "particles_end", "rings_split", "rings_merged", "particle_area_range", "wall_time_s", "steps",
@@ -29,18 +27,16 @@ FIELDS = ("added_mass", "radiation_damping", "drag_coefficient", "spread", "per_
 
 
 def command(case, n, periods, remesh, out):
-    return ([sys.executable, "-m", "wecpipe.cli", "forced-heave", str(ROOT / "cases" / f"{case}.toml"),
+    return (["forced-heave", str(ROOT / "cases" / f"{case}.toml"),
              "--axisymmetric", "--d-over-dp", f"{n:g}", "--periods", str(periods), "--json", "--out", str(out)]
             + (["--remesh"] if remesh else []))
 
 
 def run(case, n, periods, remesh, out):
-    cmd = command(case, n, periods, remesh, out)
-    p = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
-    if p.returncode != 0:
-        last = p.stderr.strip().splitlines()[-1] if p.stderr.strip() else f"exit {p.returncode}"
-        return {"status": last}
-    row = json.loads(p.stdout)
+    try:
+        row = cli_json(command(case, n, periods, remesh, out), capture_stderr=True)
+    except CliFailed as e:
+        return {"status": str(e)}
     return {"status": "ok", **{k: row.get(k) for k in FIELDS}}
 
 
@@ -59,7 +55,8 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--points", nargs="+", default=["cylinder2:10:6", "cylinder2:30:3", "cylinder2:50:3"],
                     help="CASE:D/dp:periods")
-    ap.add_argument("--out", default=str(ROOT / "results" / "axi_remesh"))
+    # the commands run from the repository root: a relative --out is taken from where it was typed
+    ap.add_argument("--out", type=lambda d: str(Path(d).resolve()), default=str(ROOT / "results" / "axi_remesh"))
     args = ap.parse_args()
     rows = []
     for spec in args.points:
@@ -68,7 +65,7 @@ def main():
         base = from_ladder(case, n, periods) or run(case, n, periods, False, args.out)
         rem = run(case, n, periods, True, args.out)
         rows.append({"case": case, "d_over_dp": n, "periods": periods, "without": base, "remesh": rem,
-                     "command": " ".join(["wecpipe"] + command(case, n, periods, True, args.out)[3:])})
+                     "command": " ".join(["wecpipe"] + command(case, n, periods, True, args.out))})
         for label, r in (("without", base), ("remesh", rem)):
             if r["status"] != "ok":
                 print(f"{case} D/dp {n:g}, {periods} periods, {label}: {r['status']}", flush=True)

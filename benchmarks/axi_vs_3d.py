@@ -16,11 +16,10 @@ Run alone (OpenMP threads spin):
 from __future__ import annotations
 
 import argparse
-import json
-import subprocess
+from pathlib import Path
 import sys
 
-from _common import HERE, ROOT, read, write
+from _common import HERE, ROOT, CliFailed, cli_json, read, write
 
 FIELDS = ("d_over_dp", "dp", "periods", "analysis_periods", "particles", "steps", "wall_time_s",
           "drag_coefficient", "added_mass", "radiation_damping", "spread", "per_period", "kc",
@@ -35,12 +34,10 @@ def command(mode, n, periods, out):
 
 
 def run(cmd):
-    print("$ " + " ".join(cmd), flush=True)
-    p = subprocess.run([sys.executable, "-m", "wecpipe.cli"] + cmd[1:], cwd=ROOT, stdout=subprocess.PIPE, text=True)
-    if p.returncode != 0:
-        sys.exit(f"error: the command above exited with status {p.returncode}")
-    lines = [ln for ln in p.stdout.splitlines() if ln.strip()]
-    return json.loads(lines[-1])
+    try:
+        return cli_json(cmd[1:])
+    except CliFailed as e:
+        sys.exit(f"error: the command above failed: {e}")
 
 
 ap = argparse.ArgumentParser()
@@ -50,13 +47,15 @@ ap.add_argument("--out-3d", default=None, help="default benchmarks/out/axi_vs_3d
 ap.add_argument("--out-axi", default=None, help="default benchmarks/out/axi_vs_3d/axi")
 args = ap.parse_args()
 n = args.d_over_dp
-outs = {"3d": args.out_3d or HERE / "out" / "axi_vs_3d" / "3d", "axi": args.out_axi or HERE / "out" / "axi_vs_3d" / "axi"}
+# the commands run from the repository root: the user's folders are made absolute from where they typed them
+outs = {"3d": Path(args.out_3d).resolve() if args.out_3d else HERE / "out" / "axi_vs_3d" / "3d",
+        "axi": Path(args.out_axi).resolve() if args.out_axi else HERE / "out" / "axi_vs_3d" / "axi"}
 entry = {"commands": {}, "note": "cylinder2 (a = 0.1 m, T = 1.2 s), viscous, B33 from BEM, the body on "
                                   "the dp/2 lattice in both; written by benchmarks/axi_vs_3d.py"}
 for mode in ("3d", "axi"):
     cmd = command(mode, n, args.periods, outs[mode])
     res = run(cmd)
-    entry["commands"][mode] = " ".join(cmd)
+    entry["commands"][mode] = " ".join(cmd).replace(str(ROOT) + "/", "")   # paths from the repository root
     entry[mode] = {k: res.get(k) for k in FIELDS}
 r3, ra = entry["3d"], entry["axi"]
 entry["cd_ratio_axi_over_3d"] = ra["drag_coefficient"] / r3["drag_coefficient"]

@@ -20,8 +20,6 @@ cylinder1's draft of 0.11 m needs D/dp >= 27, about 2e6 particles in the 3D quar
     python benchmarks/study_forced_heave.py --dim 3 --cases cylinder2 --d-over-dp 7 --periods 3
 """
 import argparse
-import json
-import subprocess
 import sys
 
 import matplotlib
@@ -29,7 +27,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from _common import HERE, ROOT, merge_rows, read, write
+from _common import HERE, ROOT, CliFailed, cli_json, merge_rows, read, write
 
 ap = argparse.ArgumentParser()
 ap.add_argument("--dim", default="2")
@@ -56,23 +54,19 @@ def save(section, key, runs):
 
 
 out = None
-base = [sys.executable, "-m", "wecpipe.cli", "forced-heave"]
 extra = ["--periods", args.periods] if args.periods else []
 
 
 def run(cmd):
-    print("$ " + " ".join(["wecpipe forced-heave"] + cmd[len(base):]), flush=True)
-    r = subprocess.run(cmd, check=True, stdout=subprocess.PIPE, text=True)
-    # the JSON object is the command's last stdout line; anything before it is shown, not parsed
-    lines = [ln for ln in r.stdout.splitlines() if ln.strip()]
-    if len(lines) > 1:
-        print("(stdout before the JSON: " + repr("\n".join(lines[:-1])[:500]) + ")", flush=True)
-    d = json.loads(lines[-1] if lines else "")
+    try:
+        d = cli_json(["forced-heave"] + cmd)
+    except CliFailed as e:
+        sys.exit(f"error: the command above failed: {e}")
     return d["runs"] if "runs" in d else [d]
 
 
 for name in [c for c in args.cases.split(",") if c]:
-    runs = run(base + [str(ROOT / "cases" / f"{name}.toml"), "--dim", args.dim, "--d-over-dp-sweep", args.d_over_dp,
+    runs = run([str(ROOT / "cases" / f"{name}.toml"), "--dim", args.dim, "--d-over-dp-sweep", args.d_over_dp,
                        "--json", "--out", str(HERE / "out" / f"fh_{name}_{args.dim}d")] + extra)
     for row in runs:
         print(f"{name} {args.dim}D D/dp = {row['d_over_dp']:.3g}: Cd = {row['drag_coefficient']:.3g} "
@@ -80,7 +74,7 @@ for name in [c for c in args.cases.split(",") if c]:
               f"A33 = {row['added_mass']:.4g}, {row['particles']} particles, {row['wall_time_s']:.0f} s", flush=True)
     out = save("cd", name, runs)
 for period in [p for p in args.sphere_periods.split(",") if p]:
-    runs = run(base + [str(ROOT / "cases" / "sphere.toml"), "--dim", args.dim, "--inviscid", "--amplitude",
+    runs = run([str(ROOT / "cases" / "sphere.toml"), "--dim", args.dim, "--inviscid", "--amplitude",
                        args.sphere_amplitude, "--period", period, "--d-over-dp-sweep",
                        args.sphere_d_over_dp or args.d_over_dp, "--json", "--out",
                        str(HERE / "out" / f"fh_sphere_{args.dim}d_T{period}")] + extra)

@@ -277,6 +277,8 @@ alpha = 0.0
     (["--amplitude", "0.2"], "must be < body.draft"),
     (["--dp", "0.01", "--d-over-dp", "10"], "give one of them"),
     (["--d-over-dp-sweep", "10,x"], "comma-separated list"),
+    (["--d-over-dp", "-3"], "--d-over-dp = -3: must be > 0"),
+    (["--dp", "0"], "--dp = 0: must be > 0"),
     (["--body-refine", "5"], "'--body-refine': 5 is not in the range 1<=x<=4"),
     (["--boundary", "xx"], "'--boundary': 'xx' is not one of 'mdbc', 'dbc'"),
 ])

@@ -197,6 +197,9 @@ def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33
                          "(2D and 3D particles keep their area)")
     if dp_sweep and d_over_dp_sweep:
         raise InputError("--dp-sweep and --d-over-dp-sweep: give one of them, not both")
+    for option, v in (("--dp", dp), ("--d-over-dp", d_over_dp)):
+        if v is not None and not v > 0:   # also catches NaN
+            raise InputError(f"{option} = {v:g}: must be > 0")
     if alpha is not None and not 0 <= alpha <= 1:
         raise InputError(f"--alpha = {alpha:g}: must be in [0, 1]")
     periods = fh.periods if n_periods is None else n_periods
