@@ -130,9 +130,10 @@ def cost_estimate(doc):
     """Wall time of the Cd runs at finer D/dp, from the measured cost per particle-step (the finest
     run here) times the particles and steps the tank rule and [SPH-7] give there. Particles: the
     fluid lattice of the tank (quarter in 3D) scaled by the measured ratio of all particles to
-    fluid; steps: t_end / (CFL h / c0), the sound-speed limit that sets dt in these runs (within
-    0.1 % of the measured step count at D/dp = 7). Also the exponent of the measured wall time in
-    D/dp between the two finest runs, where there are two."""
+    fluid; steps: t_end / (CFL h / c0) for the case's periods, the sound-speed limit of [SPH-7],
+    scaled by the measured steps over that model in the reference run (within 0.2 % of 1 at
+    D/dp = 7 and 10). Also the exponent of the measured wall time in D/dp between the two
+    finest runs, where there are two."""
     from wecpipe.cases import load_case
     from wecpipe.forced import tank_size
     import math
@@ -142,7 +143,7 @@ def cost_estimate(doc):
     ref = max(rows2, key=lambda r: r["d_over_dp"])
     dim = int(doc["dim"])
 
-    def size(name, n):
+    def size(name, n, periods=None):
         c = load_case(ROOT / "cases" / f"{name}.toml")
         fh, g = c.forced_heave, c.water.gravity
         dp = c.body.diameter / n
@@ -150,18 +151,18 @@ def cost_estimate(doc):
         fluid = (half / dp) ** (dim - 1) * depth / dp
         h = math.sqrt(dim) * dp
         dt = 0.2 * h / (fh.coefsound * math.sqrt(g * depth))
-        periods = int(args.periods) if args.periods else fh.periods
-        return fluid, periods * fh.period / dt
+        return fluid, (periods or fh.periods) * fh.period / dt
 
-    f_ref, s_ref = size("cylinder2", ref["d_over_dp"])
+    f_ref, s_ref = size("cylinder2", ref["d_over_dp"], ref.get("periods"))
     per_fluid = ref["particles"] / f_ref                  # all particles per fluid lattice point
     cps = ref["wall_time_s"] / (ref["particles"] * ref["steps"])
     est = {"basis": f"cylinder2 3D at D/dp = {ref['d_over_dp']:g}: {cps:.3g} s per particle-step, "
                     f"{per_fluid:.3f} particles per fluid lattice point, {ref['steps']} steps (model {s_ref:.0f})",
-           "periods": int(args.periods) if args.periods else None, "runs": []}
+           "periods": "the case's", "runs": []}   # --periods sets the runs made, not the estimate
     for name, targets in (("cylinder2", (10, 20, 50)), ("cylinder1", (28, 50))):
         for n in targets:
             fl, st = size(name, n)
+            st *= ref["steps"] / s_ref       # the model's steps calibrated on the measured run
             parts = fl * per_fluid
             est["runs"].append({"case": name, "d_over_dp": n, "particles": parts, "steps": st,
                                 "wall_time_s": cps * parts * st})
