@@ -16,8 +16,8 @@ Run alone (OpenMP threads spin):
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 import sys
+from pathlib import Path
 
 from _common import HERE, ROOT, CliFailed, cli_json, read, write
 

@@ -11,12 +11,13 @@ of [SPH-7] at each D/dp (and the measured exponent of wall time in D/dp where th
 
 Runs are the `wecpipe forced-heave` command (so they resume: finished runs are read back), and
 each invocation merges its rows into the JSON (a sphere study and a Cd study can run apart).
-Long: the 3D runs take up to an hour each on 2 cores; --dim 2 gives the (cheaper, 2D-section) study.
+Long: the 3D runs take minutes to hours each on 2 cores (cylinder2 at D/dp = 10: 4.2 h); --dim 2
+gives the (cheaper, 2D-section) study.
 The sphere needs D/dp >= 12 and cylinder2 D/dp >= 6.5 (six particles across the draft);
 cylinder1's draft of 0.11 m needs D/dp >= 27, about 2e6 particles in the 3D quarter tank.
 
     python benchmarks/study_forced_heave.py --dim 2 --d-over-dp 10,20
-    python benchmarks/study_forced_heave.py --dim 3 --cases "" --sphere-periods 2.0,2.5,3.2 --sphere-d-over-dp 12 --periods 3
+    python benchmarks/study_forced_heave.py --dim 3 --cases "" --sphere-periods 2.0 --sphere-d-over-dp 12,20 --periods 5
     python benchmarks/study_forced_heave.py --dim 3 --cases cylinder2 --d-over-dp 7 --periods 3
 """
 import argparse
