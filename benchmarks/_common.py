@@ -50,23 +50,34 @@ def best_of(fn, n=5):
 
 
 class CliFailed(Exception):
-    """A wecpipe command exited non-zero; the message is its last stderr line when that was
-    captured, else its exit status."""
+    """A wecpipe command exited non-zero; the message is the last line of its stderr."""
 
 
 def cli_json(args, capture_stderr=False):
     """Run `wecpipe ARGS` with this Python from the repository root (the command is echoed) and
     return the JSON object of its last non-empty stdout line: with --json the CLI prints that
     object last; anything printed before it is shown, not parsed. Progress on stderr passes
-    through to the terminal unless capture_stderr. A non-zero exit raises CliFailed."""
+    through to the terminal unless capture_stderr. A non-zero exit raises CliFailed with the last
+    line the command wrote to stderr (its error message)."""
+    import threading
     args = [str(a) for a in args]
     print("$ wecpipe " + " ".join(args), flush=True)
-    p = subprocess.run([sys.executable, "-m", "wecpipe.cli", *args], cwd=ROOT, stdout=subprocess.PIPE,
-                       stderr=subprocess.PIPE if capture_stderr else None, text=True)
-    if p.returncode != 0:
-        err = (p.stderr or "").strip().splitlines()
-        raise CliFailed(err[-1] if err else f"exit status {p.returncode}")
-    lines = [ln for ln in p.stdout.splitlines() if ln.strip()]
+    p = subprocess.Popen([sys.executable, "-m", "wecpipe.cli", *args], cwd=ROOT, stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True)
+    out = []
+    reader = threading.Thread(target=lambda: out.append(p.stdout.read()))   # no deadlock on a full pipe
+    reader.start()
+    tail = ""
+    for chunk in iter(lambda: p.stderr.read(256), ""):
+        if not capture_stderr:
+            sys.stderr.write(chunk)
+            sys.stderr.flush()
+        tail = (tail + chunk)[-4000:]
+    reader.join()
+    if p.wait() != 0:
+        err = [ln for ln in tail.replace("\r", "\n").splitlines() if ln.strip()]
+        raise CliFailed(err[-1].strip() if err else f"exit status {p.returncode}")
+    lines = [ln for ln in "".join(out).splitlines() if ln.strip()]
     if not lines:
         raise CliFailed("no JSON object on stdout")
     if len(lines) > 1:

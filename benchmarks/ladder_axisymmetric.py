@@ -14,9 +14,13 @@ the same periods, form and coefsound. `--coefsound` shows how Cd depends on the 
 scale with h c0 at a fixed alpha and h: the artificial viscosity (a kinematic viscosity of about
 alpha h c0 / 8) and the density diffusion.
 
+Runs with the case's own form and sound speed are the user's command (`wecpipe forced-heave
+CASE --axisymmetric ... --out CLI_OUT`), so a long run (D/dp = 100: hours) checkpoints, resumes
+after an interruption and, once finished, is read back; the other forms run through the API.
+
 Run alone (OpenMP threads spin):
     python benchmarks/ladder_axisymmetric.py [--periods 3] [--points cylinder2:20,25,30 cylinder1:28]
-        [--form ring] [--coefsound 15] [--body-refine 2]
+        [--form ring] [--coefsound 15] [--body-refine 2] [--cli-out results/ladder_axi]
 Rows carry body_refine (the body's spacing dp/K; rows from before it existed ran at K = 1), and
 the cost extrapolation uses the default K = 2 rows. A row run with --shared-cpu (beside another
 job) carries shared_cpu: its wall time is not a timing and the extrapolation leaves it out.
@@ -29,9 +33,10 @@ import dataclasses
 import json
 import math
 import time
+from pathlib import Path
 
 import numpy as np
-from _common import HERE, ROOT, write
+from _common import HERE, ROOT, CliFailed, cli_json, write
 
 from wecpipe import forced, hydro
 from wecpipe.cases import load_case
@@ -40,11 +45,41 @@ from wecpipe.cases import load_case
 REFERENCE = {"cylinder2": {"sph": 1.50, "experiment": 1.4}, "cylinder1": {"sph": 1.65, "experiment": 1.5}}
 
 
-def one(name, d_over_dp, periods, alpha=None, form="ring", coefsound=None, body_refine=None):
+def from_cli(name, d_over_dp, periods, body_refine, out):
+    """The viscous run of the case's own settings as the user's command, which checkpoints and
+    resumes (and reads back a run finished earlier in `out`):
+        wecpipe forced-heave cases/NAME.toml --axisymmetric --d-over-dp N --periods P --body-refine K --json --out OUT
+    (the CLI analyses min(periods - 1, analysis_periods) periods: periods - 1 for P <= 4)."""
+    case = load_case(ROOT / "cases" / f"{name}.toml")
+    fh = case.forced_heave
+    cmd = ["forced-heave", ROOT / "cases" / f"{name}.toml", "--axisymmetric", "--d-over-dp", f"{d_over_dp:g}",
+           "--periods", periods, "--body-refine", body_refine, "--json", "--out", out]
+    row = {"case": name, "d_over_dp": d_over_dp, "axi_momentum": fh.axi_momentum, "coefsound": fh.coefsound,
+           "body_refine": body_refine, "periods": periods, "alpha": fh.alpha, "amplitude": fh.amplitude,
+           "period": fh.period, "command": " ".join(["wecpipe"] + [str(a) for a in cmd]).replace(str(ROOT) + "/", "")}
+    try:
+        d = cli_json(cmd)
+    except CliFailed as exc:
+        row.update(status=str(exc), wall_time_s=None)
+        return row
+    row.update(status="ok", dp=d["dp"], particles=d["particles"], kc=d["kc"], a33_bem=d["bem_added_mass"],
+               b33_bem=d["bem_radiation_damping"], added_mass=d["added_mass"],
+               radiation_damping=d["radiation_damping"], drag_coefficient=d["drag_coefficient"],
+               spread=d["spread"], per_period=d["per_period"], steps=d["steps"],
+               particle_area_range=d["particle_area_range"], wall_time_s=d["wall_time_s"],
+               analysis_periods=d["analysis_periods"])
+    return row
+
+
+def one(name, d_over_dp, periods, alpha=None, form="ring", coefsound=None, body_refine=None, cli_out=None):
     """One axisymmetric forced-heave run of case `name`, the last periods - 1 analysed: alpha
     (default: the case's) > 0 takes B33 from BEM for Cd; alpha = 0 is the inviscid run, whose
-    A33 and B33 are compared with BEM."""
+    A33 and B33 are compared with BEM. With cli_out, a run of the case's own alpha, form and
+    sound speed goes through the CLI (from_cli: resumable); the others through the API."""
     case = load_case(ROOT / "cases" / f"{name}.toml")
+    if (cli_out is not None and alpha is None and form == case.forced_heave.axi_momentum
+            and coefsound in (None, case.forced_heave.coefsound) and periods - 1 <= case.forced_heave.analysis_periods):
+        return from_cli(name, d_over_dp, periods, body_refine or case.forced_heave.body_refine, cli_out)
     fh = dataclasses.replace(case.forced_heave, axi_momentum=form)
     if coefsound is not None:
         fh = dataclasses.replace(fh, coefsound=coefsound)
@@ -104,6 +139,9 @@ def main():
     ap.add_argument("--form", default="ring", help="forced_heave.axi_momentum ([AX-2])")
     ap.add_argument("--coefsound", type=float, default=15.0, help="forced_heave.coefsound (c0 / sqrt(g d))")
     ap.add_argument("--body-refine", type=int, default=2, help="forced_heave.body_refine (body spacing dp/K)")
+    ap.add_argument("--cli-out", type=lambda d: str(Path(d).resolve()), default=str(ROOT / "results" / "ladder_axi"),
+                    help="folder of the CLI runs (the default form and sound speed run as the user's command, "
+                         "which checkpoints and resumes; a run finished there is read back)")
     ap.add_argument("--shared-cpu", action="store_true",
                     help="the run shares the CPU with another job: its wall time is kept, marked, and "
                          "left out of the cost extrapolation")
@@ -121,14 +159,16 @@ def main():
         for n in (float(v) for v in ns.split(",")):
             if (name, n, args.periods, args.form, args.coefsound, args.body_refine) in done:
                 continue
-            r = one(name, n, args.periods, form=args.form, coefsound=args.coefsound, body_refine=args.body_refine)
+            r = one(name, n, args.periods, form=args.form, coefsound=args.coefsound, body_refine=args.body_refine,
+                    cli_out=args.cli_out)
             if args.shared_cpu:
                 r["shared_cpu"] = True
             rows.append(r)
             msg = (f"A33 = {r['added_mass']:.3g} kg (BEM {r['a33_bem']:.3g}), Cd = {r['drag_coefficient']:.3g} "
                    f"+- {r['spread']['drag_coefficient']:.2g} (paper SPH {REFERENCE[name]['sph']}), "
                    f"areas {[round(v, 2) for v in r['particle_area_range']]}" if r["status"] == "ok" else r["status"])
-            print(f"{name} axi D/dp = {n:g}, body dp/{r['body_refine']} ({r['particles']} particles): {msg}; {r['wall_time_s']:.0f} s",
+            wall = f"{r['wall_time_s']:.0f} s" if r.get("wall_time_s") is not None else "wall time not recorded"
+            print(f"{name} axi D/dp = {n:g}, body dp/{r['body_refine']} ({r.get('particles', '?')} particles): {msg}; {wall}",
                   flush=True)
             write("ladder_axisymmetric", {"reference": REFERENCE, "runs": rows, "cost_at_50": costs(rows),
                                           "cost_at_100": costs(rows, 100)})
