@@ -101,7 +101,36 @@ def whole_key(r):
     return (r.get("dp"), bool(r.get("reuse_lists")), -1.0 if skin == "auto" else skin, r.get("threads", 2))
 
 
+def cost_model(rows, threads):
+    """O(N) with two kinds of particle: the wall time of a step fitted as a N_fluid + b N_wall
+    over the sizes (least squares on the relative error). A wall particle costs a few per cent
+    of a fluid one (the fit's b / a), so the cost per particle-step falls as the walls' share
+    falls with dp; a fit that leaves every size within a few per cent shows the cost growing
+    linearly in both counts."""
+    import numpy as np
+    key = f"threads{threads}"
+    fluid = np.array([r[key]["fluid"] for r in rows], float)
+    wall = np.array([r["particles"] for r in rows], float) - fluid
+    t = np.array([r[key]["wall_s"] / r[key]["steps"] for r in rows])
+    A = np.c_[fluid, wall] / t[:, None]
+    (a, b), *_ = np.linalg.lstsq(A, np.ones(len(t)), rcond=None)
+    dev = (a * fluid + b * wall) / t - 1
+    return {"s_per_fluid_particle_step": float(a), "s_per_wall_particle_step": float(b),
+            "wall_over_fluid": float(b / a), "model_over_measured_minus_1": [float(v) for v in dev],
+            "max_abs_deviation": float(np.abs(dev).max())}
+
+
+runs_now = out or read("bench_sph_throughput").get("runs", {})
+models = {}
+for geom, rows in runs_now.items():
+    models[geom] = {f"threads{t}": cost_model(rows, t) for t in (1, 2)}
+    for t in (1, 2):
+        m = models[geom][f"threads{t}"]
+        print(f"{geom}, {t} thread{'s' if t > 1 else ''}: step time = {m['s_per_fluid_particle_step']:.3g} s x fluid + "
+              f"{m['s_per_wall_particle_step']:.3g} s x wall particles (a wall particle {100 * m['wall_over_fluid']:.1f} % "
+              f"of a fluid one), within {100 * m['max_abs_deviation']:.1f} % at every size")
+
 old_json = read("bench_sph_throughput")   # a partial run (--only) keeps the other part's figures
-write("bench_sph_throughput", {"runs": out or old_json.get("runs", {}), "steps": args.steps,
+write("bench_sph_throughput", {"runs": runs_now, "cost_model": models, "steps": args.steps,
                                "whole_run": merge_rows(old_json.get("whole_run", []), whole, whole_key),
                                "note": "peak RSS includes the Python interpreter and numpy"})
