@@ -120,7 +120,8 @@ def cost_model(rows, threads):
             "max_abs_deviation": float(np.abs(dev).max())}
 
 
-runs_now = out or read("bench_sph_throughput").get("runs", {})
+old_json = read("bench_sph_throughput")   # a partial run (--only) keeps the other part's figures
+runs_now = out or old_json.get("runs", {})
 models = {}
 for geom, rows in runs_now.items():
     models[geom] = {f"threads{t}": cost_model(rows, t) for t in (1, 2)}
@@ -130,7 +131,6 @@ for geom, rows in runs_now.items():
               f"{m['s_per_wall_particle_step']:.3g} s x wall particles (a wall particle {100 * m['wall_over_fluid']:.1f} % "
               f"of a fluid one), within {100 * m['max_abs_deviation']:.1f} % at every size")
 
-old_json = read("bench_sph_throughput")   # a partial run (--only) keeps the other part's figures
 write("bench_sph_throughput", {"runs": runs_now, "cost_model": models, "steps": args.steps,
                                "whole_run": merge_rows(old_json.get("whole_run", []), whole, whole_key),
                                "note": "peak RSS includes the Python interpreter and numpy"})

@@ -45,12 +45,11 @@ from wecpipe.cases import load_case
 REFERENCE = {"cylinder2": {"sph": 1.50, "experiment": 1.4}, "cylinder1": {"sph": 1.65, "experiment": 1.5}}
 
 
-def from_cli(name, d_over_dp, periods, body_refine, out):
+def from_cli(name, case, d_over_dp, periods, body_refine, out):
     """The viscous run of the case's own settings as the user's command, which checkpoints and
     resumes (and reads back a run finished earlier in `out`):
         wecpipe forced-heave cases/NAME.toml --axisymmetric --d-over-dp N --periods P --body-refine K --json --out OUT
     (the CLI analyses min(periods - 1, analysis_periods) periods: periods - 1 for P <= 4)."""
-    case = load_case(ROOT / "cases" / f"{name}.toml")
     fh = case.forced_heave
     cmd = ["forced-heave", ROOT / "cases" / f"{name}.toml", "--axisymmetric", "--d-over-dp", f"{d_over_dp:g}",
            "--periods", periods, "--body-refine", body_refine, "--json", "--out", out]
@@ -79,7 +78,7 @@ def one(name, d_over_dp, periods, alpha=None, form="ring", coefsound=None, body_
     case = load_case(ROOT / "cases" / f"{name}.toml")
     if (cli_out is not None and alpha is None and form == case.forced_heave.axi_momentum
             and coefsound in (None, case.forced_heave.coefsound) and periods - 1 <= case.forced_heave.analysis_periods):
-        return from_cli(name, d_over_dp, periods, body_refine or case.forced_heave.body_refine, cli_out)
+        return from_cli(name, case, d_over_dp, periods, body_refine or case.forced_heave.body_refine, cli_out)
     fh = dataclasses.replace(case.forced_heave, axi_momentum=form)
     if coefsound is not None:
         fh = dataclasses.replace(fh, coefsound=coefsound)
