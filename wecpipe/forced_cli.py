@@ -261,9 +261,10 @@ def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33
             _echo(f"  {fs.cleared} fluid lattice points on a flat face of the body left out (they would start among "
                   "the finer body's particles; README, 'Wall roughness')", as_json)
         if fs.axisymmetric:
-            _echo("  warning: the axisymmetric mode is experimental (README, 'Axisymmetric mode'): the inviscid "
-                  "hemisphere matches Capytaine within 2 % at D/dp = 50, but Cd is not yet shown converged in D/dp, "
-                  "particle areas drift without --remesh; check Cd against the 3D quarter tank", as_json)
+            _echo("  warning: the axisymmetric mode is experimental (README, 'Axisymmetric mode'): checked on the "
+                  "inviscid hemisphere (A33, B33 within 2 % of Capytaine at D/dp = 50) and on cylinder2, whose Cd "
+                  "converges at order about 2 with D/dp = 50 about 9 % above the limit; particle areas drift "
+                  "without --remesh; --d-over-dp-sweep estimates the discretisation error of your body's Cd", as_json)
         tag = (f"axi_dodp{d_dp:.4g}" if fs.axisymmetric else f"{fs.dim}d_dodp{d_dp:.4g}_{'q' if fs.quarter else 'f'}")
         if fs.body_refine != ForcedHeave.body_refine:   # a body lattice other than the default's
             tag += f"_body{fs.body_refine}"
