@@ -263,8 +263,9 @@ def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33
         if fs.axisymmetric:
             _echo("  warning: the axisymmetric mode is experimental (README, 'Axisymmetric mode'): checked on the "
                   "inviscid hemisphere (A33, B33 within 2 % of Capytaine at D/dp = 50) and on cylinder2, whose Cd "
-                  "converges at order about 2 with D/dp = 50 about 9 % above the limit; particle areas drift "
-                  "without --remesh; --d-over-dp-sweep estimates the discretisation error of your body's Cd", as_json)
+                  "converges at order about 2 with D/dp = 50 about 9 % above the limit (cylinder1's, at KC 0.57, not "
+                  "yet); particle areas drift without --remesh; --d-over-dp-sweep estimates the discretisation "
+                  "error of your body's Cd", as_json)
         tag = (f"axi_dodp{d_dp:.4g}" if fs.axisymmetric else f"{fs.dim}d_dodp{d_dp:.4g}_{'q' if fs.quarter else 'f'}")
         if fs.body_refine != ForcedHeave.body_refine:   # a body lattice other than the default's
             tag += f"_body{fs.body_refine}"
