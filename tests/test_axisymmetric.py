@@ -19,6 +19,12 @@ diameter = 0.2
 draft = 0.1
 [water]
 depth = 0.3
+[bem]
+# coarse (the command's BEM reference is not what these tests check): seconds, not a minute
+panel_size = 0.025
+omega_min = 5.0
+omega_max = 11.0
+n_omega = 4
 [forced_heave]
 amplitude = 0.02
 period = 0.8

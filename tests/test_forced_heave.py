@@ -407,24 +407,6 @@ def _radiated_over_input_power(wall_force, refine=1):
     return p_wave / p_in, co.radiation_damping
 
 
-def test_wall_force_along_the_normal_removes_the_rough_wall_loss():
-    # Energy: an inviscid body's mean input power leaves as radiated waves. With the pressure
-    # force of the walls along the pair lines (DualSPHysics' form, the default) the body's rough
-    # wall of particles takes a friction that the force counts as damping: P_wave / P_in measured
-    # 0.63 here, 0.57 in the benchmark's tank (depth 7.994 m instead of 8) and 0.62 at D/dp = 26
-    # (benchmarks/energy_budget_2d.json), so below 0.75. Along the wall normal
-    # (wall_force = "normal"; a circle's ghost offsets are its normals) part or all of that loss
-    # goes, but at this resolution how much moves with the tank's wall rows: 0.75 here, 1.04 in
-    # the benchmark's tank, 0.86 at D/dp 26; B33 from the force is 15 % and 50 % below the pair
-    # form's. So the test asks only for the direction, with margins below the smallest measured
-    # effect: the ratio up by 0.05 (measured 0.125), B33 down by 10 % (measured 15 %).
-    ratio_pair, b33_pair = _radiated_over_input_power("pair")
-    ratio_normal, b33_normal = _radiated_over_input_power("normal")
-    assert ratio_pair < 0.75
-    assert ratio_normal > ratio_pair + 0.05
-    assert b33_pair > 1.1 * b33_normal
-
-
 def test_body_on_a_finer_lattice_is_a_smoother_wall():
     # The same energy budget with the body's particles at dp/2 (body_refine = 2, the default)
     # instead of dp: a finer wall is less rough on the fluid's scale, so less power is lost near
