@@ -41,7 +41,7 @@ case "$job" in
     .venv/bin/wecpipe rao cases/cylinder2.toml --height 0.08 --b-pto 0 --out results/cylinder2
     ;;
   test)
-    .venv/bin/python -m pytest -q tests
+    .venv/bin/python -m pytest -q --durations=15 tests
     ;;
   *)
     echo "usage: bash scripts/setup.sh run|test" >&2; exit 2 ;;

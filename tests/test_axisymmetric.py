@@ -217,7 +217,10 @@ def test_buoyancy_of_a_body_at_rest_from_ring_forces(shape):
     # the force on the body integrates p n_z 2 pi r ds: at rest it must be the buoyancy
     # rho g V (lattice volume). SPH's wall offset costs a few per cent, first order in dp:
     # measured +1.3 % / +0.9 % (cylinder) and +2.4 % / +1.2 % (hemisphere, a staircase
-    # surface) at D/dp = 20 / 30 (uncorrected ring form: +3.2 / +1.5 % and +5.3 / +2.3 %).
+    # surface) at D/dp = 20 / 30 over t = 0.5-1 s (uncorrected ring form: +3.2 / +1.5 % and
+    # +5.3 / +2.3 %); on the AVX2 machine of sessions 18-19 +1.6 / +1.0 % and +2.1 / -0.5 % over
+    # 0.5-1 s, +1.2 / +0.7 % and +1.9 / -0.1 % over 0.3-0.6 s, the window used here (the start-up
+    # has settled by 0.3 s: the windows agree within 0.4 %, and the shorter run saves 40 %).
     # The test asks for 2 % at D/dp = 30 and for the error to fall from 20 to 30 (a force that
     # does not converge to the buoyancy fails).
     case = parse_case(SMALL.format(shape=shape), "s.toml")   # the sphere's draft 0.1 m is its radius
@@ -226,10 +229,10 @@ def test_buoyancy_of_a_body_at_rest_from_ring_forces(shape):
         fs = forced.setup(case, dim="axi", d_over_dp=n)
         assert fs.symmetry_factor == 1.0 and fs.axisymmetric
         sim = sph.make_simulation(fs.settings, fs.particles)
-        sim.run_until(1.0, 10 ** 9)
+        sim.run_until(0.6, 10 ** 9)
         bf = sim.body_forces(0)
         t, fz = np.asarray(bf["time"]), np.asarray(bf["fz"])
-        err.append(fz[t > 0.5].mean() / (1000 * 9.81 * fs.body_volume) - 1.0)
+        err.append(fz[t > 0.3].mean() / (1000 * 9.81 * fs.body_volume) - 1.0)
         assert np.all(np.asarray(bf["fx"]) == 0.0)   # rings: no net radial force is reported
     assert abs(err[1]) < 0.02 and abs(err[1]) < abs(err[0]), err
 

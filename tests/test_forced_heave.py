@@ -243,7 +243,11 @@ def test_forced_heave_command_continues_after_ctrl_c(tmp_path, monkeypatch):
 @pytest.mark.slow
 def test_quarter_tank_matches_full_tank_3d():
     # the same lattice run as a quarter (two symmetry planes, mirror particles) and as the full
-    # tank: the added mass and damping agree within 5 % (tiny 3D case, one analysed period)
+    # tank, one period (tiny 3D case): the full tank's flow is mirror-symmetric, so the quarter's
+    # mirror particles must reproduce it. The added mass and damping measured the same to 1e-14
+    # (the two runs sum the same pairs in other orders; the flow amplifies that over time, which
+    # a 2-period run needed 5 % for); 1e-4 is allowed, where a wrong mirror term is a change of
+    # order one in the pairs it touches
     text = """
 name = "tiny3d"
 [body]
@@ -266,10 +270,11 @@ alpha = 0.0
     res = {}
     for q in (True, False):
         fs = forced.setup(case, dim=3, quarter=q, dp=0.01)
-        run = forced.run(fs, 2, snapshot=False)
+        run = forced.run(fs, 1, snapshot=False)
         res[q] = forced.analyse(run, case, 1)[1]
-    np.testing.assert_allclose(res[True].added_mass, res[False].added_mass, rtol=0.05)
-    np.testing.assert_allclose(res[True].radiation_damping, res[False].radiation_damping, rtol=0.05)
+    assert res[True].added_mass > 0 and res[True].radiation_damping > 0
+    np.testing.assert_allclose(res[True].added_mass, res[False].added_mass, rtol=1e-4)
+    np.testing.assert_allclose(res[True].radiation_damping, res[False].radiation_damping, rtol=1e-4)
 
 
 @pytest.mark.parametrize("args,match", [
