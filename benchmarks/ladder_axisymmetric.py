@@ -104,7 +104,8 @@ def one(name, d_over_dp, periods, alpha=None, form="ring", coefsound=None, body_
         run = forced.run(fs, periods, snapshot=False)
         _fit, co = forced.analyse(run, case, periods - 1, radiation_damping=float(b33[0]) if alpha > 0 else None)
         row.update(status="ok", added_mass=co.added_mass, radiation_damping=co.radiation_damping,
-                   spread=co.spread, steps=run.steps, particle_area_range=list(run.area_range))
+                   spread=co.spread, per_period=co.per_period, steps=run.steps,
+                   particle_area_range=list(run.area_range))
         if alpha > 0:
             row["drag_coefficient"] = co.drag_coefficient
     except RuntimeError as exc:
