@@ -257,8 +257,12 @@ def test_fluid_stays_out_of_a_fine_body_whose_side_is_on_a_lattice_line():
     # body's particles is then at least 0.79 dp, as on a face midway between lattice lines); the
     # fluid keeps outside the surface (at most 0.01 dp past it over the first 1.2 s, measured).
     # Bound: 0.5 dp past the surface, i.e. in among the body's outer column, which the unfixed
-    # set-up passes at t = 0.65 s.
+    # set-up passes at t = 0.65 s. The tank is cut to 0.4 wavelengths with a 0.2 damping band
+    # (half the particles): there the fluid came within 0.11 dp past the surface, the unfixed
+    # set-up 1.05 dp (measured, with _clear_of_flat_faces keeping every point).
     case = load_case("cases/cylinder2.toml")
+    case = dataclasses.replace(case, forced_heave=dataclasses.replace(case.forced_heave, tank_wavelengths=0.4,
+                                                                      damping_wavelengths=0.2))
     fs = forced.setup(case, d_over_dp=15, dim="axi", body_refine=2)
     ps, dp = fs.particles, fs.dp
     R, draft = case.body.radius, case.body.draft

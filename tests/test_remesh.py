@@ -1,4 +1,5 @@
 """Splitting and merging of fluid rings in the axisymmetric mode (wecpipe.remesh, SPEC section 5b)."""
+import dataclasses
 import json
 import math
 
@@ -76,7 +77,10 @@ def test_remeshed_forced_heave_keeps_the_areas_in_the_band_and_resumes(tmp_path)
     # under the body mix radially and the areas leave [0.5, 2]: measured 5 rings outside at
     # t = 2.4 s and 18 at 3.0 s (area 0.19-1.29), 102 of 2595 by 7.2 s (0.07-4.53). With it,
     # sampled at each pass's eve (the worst moment), at most 5 were outside over six periods (one
-    # sample): 3 are allowed here. The fluid mass is conserved (1e-12: sums of the same ring
+    # sample): 3 are allowed here. The tank is cut to 0.4 wavelengths with a 0.2 damping band
+    # (1750 particles, half the time; the rings that leave the band are those under the body):
+    # there, with remeshing, at most 2 outside over the three periods; without, 9 at 2.1 s and
+    # 23 at 3.3 s (measured). The fluid mass is conserved (1e-12: sums of the same ring
     # masses in another order). A run resumed from a checkpoint taken after the particle count
     # changed follows the uninterrupted one within 1e-4 of the peak force: measured 2.2e-5 over the
     # last 0.7 s. The resumed run differs from the other by round-off only (the summation order
@@ -84,6 +88,8 @@ def test_remeshed_forced_heave_keeps_the_areas_in_the_band_and_resumes(tmp_path)
     # 2D section of test_forced_heave.py 1.5e-11), and a pass's discrete choices (which pair merges)
     # can follow it; a physical change is far larger (one time step shifts the force by ~1e-3).
     case = load_case("cases/cylinder2.toml")
+    case = dataclasses.replace(case, forced_heave=dataclasses.replace(case.forced_heave, tank_wavelengths=0.4,
+                                                                      damping_wavelengths=0.2))
     fs = forced.setup(case, dim="axi", d_over_dp=10, remesh=True)
     seen, kept = [], {}
 

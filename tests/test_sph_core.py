@@ -396,3 +396,41 @@ def test_normal_wall_force_on_a_body_has_no_friction():
     fscale = abs(c["pair"]["fz"])
     assert fscale > 1.0 and abs(c["pair"]["my"]) > 1e-4 * fscale * R
     assert abs(c["normal"]["my"]) < 1e-9 * fscale * R
+
+
+_THREADS_SCRIPT = """
+import sys, numpy as np
+sys.path.insert(0, {tests!r})
+from test_sph_core import _dam_break
+out = {{}}
+for dim, boundary in ((2, "mdbc"), (3, "dbc")):
+    sim = _dam_break(dim, 0.005 if dim == 2 else 0.02, boundary=boundary)
+    for _ in range(40):
+        sim.step()
+    a = sim.arrays()
+    o = np.argsort(a["id"])
+    for k in ("x", "z", "vx", "vz", "rho"):
+        out[f"{{dim}}{{k}}"] = a[k][o]
+np.savez({path!r}, **out)
+"""
+
+
+def test_one_and_two_threads_give_the_same_state(tmp_path):
+    # the parallel loops on one and on two threads (child processes, whatever the suite's own
+    # OMP_NUM_THREADS): a race (two threads writing one particle's sums) would show as an error of
+    # the size of the sums themselves. Each particle's sums run
+    # over its own neighbour list in the same order whatever the thread count, so the states
+    # after 40 steps of a dam break (2D mDBC, 3D DBC) agree to round-off: measured identical;
+    # 1e-9 relative as in test_stored_neighbour_lists_give_the_state_of_fresh_searches
+    import os
+    import subprocess
+    import sys
+    states = []
+    for threads in (1, 2):
+        path = tmp_path / f"t{threads}.npz"
+        script = _THREADS_SCRIPT.format(tests=os.path.dirname(__file__), path=str(path))
+        env = dict(os.environ, OMP_NUM_THREADS=str(threads))
+        subprocess.run([sys.executable, "-c", script], env=env, check=True, timeout=600)
+        states.append(dict(np.load(path)))
+    for k, v in states[0].items():
+        np.testing.assert_allclose(states[1][k], v, rtol=1e-9, atol=1e-9 * np.abs(v).max(), err_msg=k)
