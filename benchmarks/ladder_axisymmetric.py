@@ -119,7 +119,7 @@ def extrapolate(rows, target=50):
     # the default form and sound speed, the latest run at each D/dp (older rows ran slower code)
     latest = {r["d_over_dp"]: r for r in rows if r["status"] == "ok" and r.get("coefsound", 15.0) == 15.0
               and r.get("axi_momentum") == "ring" and r.get("body_refine", 1) == 2
-              and not r.get("shared_cpu", False)}
+              and r.get("periods") == 3 and not r.get("shared_cpu", False)}
     ok = list(latest.values())
     if len(ok) < 2:
         return None
