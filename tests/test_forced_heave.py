@@ -245,9 +245,9 @@ def test_quarter_tank_matches_full_tank_3d():
     # the same lattice run as a quarter (two symmetry planes, mirror particles) and as the full
     # tank, one period (tiny 3D case): the full tank's flow is mirror-symmetric, so the quarter's
     # mirror particles must reproduce it. The added mass and damping measured the same to 1e-14
-    # (the two runs sum the same pairs in other orders; the flow amplifies that over time, which
-    # a 2-period run needed 5 % for); 1e-4 is allowed, where a wrong mirror term is a change of
-    # order one in the pairs it touches
+    # (the earlier 2-period version of this test allowed 5 %); 1e-4 is allowed here, room for
+    # rounding that the flow amplifies on another machine, where a wrong mirror term changes the
+    # pairs it touches at order one
     text = """
 name = "tiny3d"
 [body]
@@ -417,7 +417,8 @@ def test_body_on_a_finer_lattice_is_a_smoother_wall():
     # instead of dp: a finer wall is less rough on the fluid's scale, so less power is lost near
     # the body and B33 from the force comes down towards Ursell's (1949) 7821 N s/m per m
     # (benchmarks/energy_budget_2d.py). Measured here: P_wave / P_in 0.626 -> 0.750, B33
-    # 10626 -> 8318 (+36 % -> +6.4 %); in the benchmark's tank (6 mm shallower) +15.7 % at dp/2,
+    # 10626 -> 8318 (+36 % -> +6.4 %; at dp 0.635 and 10500 on an AVX2 machine, 0.608 and 11036
+    # built for generic x86-64: README, "Wall roughness"); in the benchmark's tank (6 mm shallower) +15.7 % at dp/2,
     # and at D/dp = 26 +28.5 % -> +8.0 % (+9.8 % at dp/4; a rerun on one thread gave +11.8 % and
     # +6.2 %: a few per cent of run-to-run scatter). Margins: the ratio up by 0.08, B33
     # down by 15 % and within 20 % of Ursell's at dp/2 (the tank-to-tank scatter at D/dp 16),
