@@ -418,8 +418,8 @@ def test_body_on_a_finer_lattice_is_a_smoother_wall():
     # the body and B33 from the force comes down towards Ursell's (1949) 7821 N s/m per m
     # (benchmarks/energy_budget_2d.py). Measured here: P_wave / P_in 0.626 -> 0.750, B33
     # 10626 -> 8318 (+36 % -> +6.4 %; at dp 0.635 and 10500 on an AVX2 machine, 0.608 and 11036
-    # built for generic x86-64: README, "Wall roughness"); in the benchmark's tank (6 mm shallower) +15.7 % at dp/2,
-    # and at D/dp = 26 +28.5 % -> +8.0 % (+9.8 % at dp/4; a rerun on one thread gave +11.8 % and
+    # built for generic x86-64: README, "Wall roughness"); in the benchmark's tank (6 mm
+    # shallower) +15.7 % at dp/2, and at D/dp = 26 +28.5 % -> +8.0 % (+9.8 % at dp/4; a rerun on one thread gave +11.8 % and
     # +6.2 %: a few per cent of run-to-run scatter). Margins: the ratio up by 0.08, B33
     # down by 15 % and within 20 % of Ursell's at dp/2 (the tank-to-tank scatter at D/dp 16),
     # while dp/1 is more than 25 % above it.

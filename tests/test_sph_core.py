@@ -335,6 +335,21 @@ def _wall_pairs(form, wall, ghost, fluid_pos, kind, rng):
     return np.asarray(sim.last_acceleration()).reshape(-1, 3)[order][:nf]
 
 
+def _tilted_wall(theta, rng, dp=0.01):
+    # 4 rows of wall below the face z = 0, ghosts mirrored across it, and a row of fluid
+    # particles 0.3-1.5 dp above it, 2.6 h apart (jittered by 0.3 dp), all tilted by theta
+    # about the y axis; returns wall, ghost offsets, fluid and the face's unit normal
+    h = sph.smoothing_length(dp, 2)
+    n = np.array([math.sin(theta), 0.0, math.cos(theta)])
+    rot = np.array([[math.cos(theta), 0, math.sin(theta)], [0, 1, 0], [-math.sin(theta), 0, math.cos(theta)]])
+    wall = sph.lattice((-0.3, 0, -4 * dp), (0.3, 0, 0), dp, 2)
+    ghost = -2 * wall[:, 2:3] * n
+    xs = np.arange(-0.2, 0.2, 2.6 * h)
+    fl = np.stack([xs + rng.uniform(-0.3, 0.3, len(xs)) * dp, np.zeros(len(xs)),
+                   rng.uniform(0.3, 1.5, len(xs)) * dp], axis=1)
+    return wall @ rot.T, ghost, fl @ rot.T, n
+
+
 @pytest.mark.parametrize("theta", [0.0, 0.5])
 def test_normal_wall_force_keeps_the_normal_push_and_drops_the_tangential(theta):
     # wall_force = "normal" (Params::wall_force 1) replaces each fluid-wall pair's pressure force
@@ -343,20 +358,9 @@ def test_normal_wall_force_keeps_the_normal_push_and_drops_the_tangential(theta)
     # flat wall tilted by theta (ghosts mirrored across its face). The pair form's tangential
     # part is what the normal form removes; it is 1 % of the normal push here (measured 0.028
     # against 3.4 m/s^2), so the 1e-9 bounds below are far from both.
-    dp = 0.01
-    h = sph.smoothing_length(dp, 2)
-    rng = np.random.default_rng(3)
-    n = np.array([math.sin(theta), 0.0, math.cos(theta)])
+    wall, ghost, fl, n = _tilted_wall(theta, np.random.default_rng(3))
     tang = np.array([n[2], 0.0, -n[0]])
-    rot = np.array([[math.cos(theta), 0, math.sin(theta)], [0, 1, 0], [-math.sin(theta), 0, math.cos(theta)]])
-    wall = sph.lattice((-0.3, 0, -4 * dp), (0.3, 0, 0), dp, 2)      # 4 rows below the face z = 0
-    ghost = -2 * wall[:, 2:3] * n
-    xs = np.arange(-0.2, 0.2, 2.6 * h)
-    fl = np.stack([xs + rng.uniform(-0.3, 0.3, len(xs)) * dp, np.zeros(len(xs)),
-                   rng.uniform(0.3, 1.5, len(xs)) * dp], axis=1)
-    acc = {}
-    for form in ("pair", "normal"):
-        acc[form] = _wall_pairs(form, wall @ rot.T, ghost, fl @ rot.T, sph.WALL, np.random.default_rng(4))
+    acc = {form: _wall_pairs(form, wall, ghost, fl, sph.WALL, np.random.default_rng(4)) for form in ("pair", "normal")}
     scale = np.abs(acc["pair"] @ n).min()
     assert scale > 1.0 and np.abs(acc["pair"] @ tang).max() > 1e-3 * scale
     np.testing.assert_allclose(acc["normal"] @ n, acc["pair"] @ n, rtol=1e-9)
@@ -372,12 +376,7 @@ def test_normal_wall_force_on_a_body_has_no_friction():
     dp = 0.01
     h = sph.smoothing_length(dp, 2)
     rng = np.random.default_rng(3)
-    floor = sph.lattice((-0.3, 0, -4 * dp), (0.3, 0, 0), dp, 2)
-    ghost = np.zeros_like(floor)
-    ghost[:, 2] = -2 * floor[:, 2]
-    xs = np.arange(-0.2, 0.2, 2.6 * h)
-    fl = np.stack([xs + rng.uniform(-0.3, 0.3, len(xs)) * dp, np.zeros(len(xs)),
-                   rng.uniform(0.3, 1.5, len(xs)) * dp], axis=1)
+    floor, ghost, fl, _n = _tilted_wall(0.0, rng, dp)
     f = {form: _wall_pairs(form, floor, ghost, fl, sph.MOVING, np.random.default_rng(4)) for form in ("pair", "normal")}
     assert abs(f["pair"]["fz"]) > 1.0 and abs(f["pair"]["fx"]) > 1e-3 * abs(f["pair"]["fz"])
     assert f["normal"]["fz"] == pytest.approx(f["pair"]["fz"], rel=1e-9)
@@ -418,9 +417,8 @@ np.savez({path!r}, **out)
 def test_one_and_two_threads_give_the_same_state(tmp_path):
     # the parallel loops on one and on two threads (child processes, whatever the suite's own
     # OMP_NUM_THREADS): a race (two threads writing one particle's sums) would show as an error of
-    # the size of the sums themselves. Each particle's sums run
-    # over its own neighbour list in the same order whatever the thread count, so the states
-    # after 40 steps of a dam break (2D mDBC, 3D DBC) agree to round-off: measured identical;
+    # the size of the sums themselves. Each particle's sums run over its own neighbour list in the
+    # same order whatever the thread count, so the states after 40 steps of a dam break (2D mDBC, 3D DBC) agree to round-off: measured identical;
     # 1e-9 relative as in test_stored_neighbour_lists_give_the_state_of_fresh_searches
     import os
     import subprocess

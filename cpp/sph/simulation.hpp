@@ -78,8 +78,8 @@ struct Params {
     // the power the body put in, and the force counted it as radiation damping. Along the normal
     // an inviscid wall pushes normally; in one run at D/dp 26 the radiated flux then matched the
     // power put in (benchmarks/energy_budget_2d.py), but at D/dp 16 that gain moved with the
-    // rounding of the sums (README, "Wall roughness"): unproven. The viscous part of the pair force ([SPH-3]) and the
-    // axisymmetric ring form's wall correction stay along the pair line. Not the default: it
+    // rounding of the sums (README, "Wall roughness"): unproven. The viscous part of the pair
+    // force ([SPH-3]) and the axisymmetric ring form's wall correction stay along the pair line. Not the default: it
     // is not consistent. A wall's pair forces also carry, tangentially, its share of the
     // hydrostatic gradient along a vertical face, and near an edge a push that is along no face
     // normal; without them fluid entered flat-bottomed sections and the axisymmetric hemisphere
