@@ -21,6 +21,9 @@ after an interruption and, once finished, is read back; the other forms run thro
 Run alone (OpenMP threads spin):
     python benchmarks/ladder_axisymmetric.py [--periods 3] [--points cylinder2:20,25,30 cylinder1:28]
         [--form ring] [--coefsound 15] [--body-refine 2] [--cli-out results/ladder_axi]
+Rows carry the tank they ran in (tank_wavelengths, damping_wavelengths: rows from before README
+'Tank size' ran in the earlier default, 1 and 0.5); only rows in the case's own tank count for the
+convergence and the cost fit, and a point is rerun when the case's tank changed.
 Rows carry body_refine (the body's spacing dp/K; rows from before it existed ran at K = 1), and
 the cost extrapolation uses the default K = 2 rows. A row run with --shared-cpu (beside another
 job) carries shared_cpu: its wall time is not a timing and the extrapolation leaves it out.
@@ -48,6 +51,17 @@ from wecpipe.cases import load_case
 REFERENCE = {"cylinder2": {"sph": 1.50, "experiment": 1.4}, "cylinder1": {"sph": 1.65, "experiment": 1.5}}
 
 
+def case_tank(name):
+    """The tank the shipped case `name` runs in: (tank_wavelengths, damping_wavelengths). Rows
+    from before README 'Tank size' ran in the earlier default (1, 0.5) and carry it."""
+    fh = load_case(ROOT / "cases" / f"{name}.toml").forced_heave
+    return fh.tank_wavelengths, fh.damping_wavelengths
+
+
+def same_tank(row):
+    return (row.get("tank_wavelengths", 1.0), row.get("damping_wavelengths", 0.5)) == case_tank(row["case"])
+
+
 def from_cli(name, case, d_over_dp, periods, body_refine, out):
     """The viscous run of the case's own settings as the user's command, which checkpoints and
     resumes (and reads back a run finished earlier in `out`):
@@ -58,6 +72,7 @@ def from_cli(name, case, d_over_dp, periods, body_refine, out):
            "--periods", periods, "--body-refine", body_refine, "--json", "--out", out]
     row = {"case": name, "d_over_dp": d_over_dp, "axi_momentum": fh.axi_momentum, "coefsound": fh.coefsound,
            "body_refine": body_refine, "periods": periods, "alpha": fh.alpha, "amplitude": fh.amplitude,
+           "tank_wavelengths": fh.tank_wavelengths, "damping_wavelengths": fh.damping_wavelengths,
            "period": fh.period, "command": " ".join(["wecpipe"] + [str(a) for a in cmd]).replace(str(ROOT) + "/", "")}
     try:
         d = cli_json(cmd)
@@ -95,6 +110,7 @@ def one(name, d_over_dp, periods, alpha=None, form="ring", coefsound=None, body_
     fs = forced.setup(case, dim="axi", d_over_dp=d_over_dp, alpha=alpha)
     row = {"case": name, "d_over_dp": d_over_dp, "axi_momentum": form, "coefsound": fh.coefsound,
            "body_refine": fs.body_refine, "dp": fs.dp,
+           "tank_wavelengths": fh.tank_wavelengths, "damping_wavelengths": fh.damping_wavelengths,
            "alpha": alpha,
            "particles": fs.counts["total"],
            "fluid_particles": fs.counts["fluid"], "periods": periods, "amplitude": fs.amplitude,
@@ -119,7 +135,7 @@ def extrapolate(rows, target=50):
     # the default form and sound speed, the latest run at each D/dp (older rows ran slower code)
     latest = {r["d_over_dp"]: r for r in rows if r["status"] == "ok" and r.get("coefsound", 15.0) == 15.0
               and r.get("axi_momentum") == "ring" and r.get("body_refine", 1) == 2
-              and r.get("periods") == 3 and not r.get("shared_cpu", False)}
+              and r.get("periods") == 3 and not r.get("shared_cpu", False) and same_tank(r)}
     ok = list(latest.values())
     if len(ok) < 2:
         return None
@@ -139,7 +155,7 @@ def default_rows(rows, name):
     the latest at each D/dp (timing does not matter here, so shared-CPU rows count)."""
     return {r["d_over_dp"]: r for r in rows if r["case"] == name and r["status"] == "ok"
             and r.get("axi_momentum") == "ring" and r.get("coefsound", 15.0) == 15.0
-            and r.get("body_refine", 1) == 2 and r.get("periods") == 3}
+            and r.get("body_refine", 1) == 2 and r.get("periods") == 3 and same_tank(r)}
 
 
 def convergence(rows):
@@ -191,12 +207,14 @@ def main():
         r.setdefault("axi_momentum", "ring_uncorrected")   # written before the corrected form
         r.setdefault("coefsound", 15.0)                    # written before --coefsound
         r.setdefault("body_refine", 1)                     # written before body_refine (dp/1)
-    done = {(r["case"], r["d_over_dp"], r["periods"], r["axi_momentum"], r["coefsound"], r["body_refine"])
-            for r in rows}
+        r.setdefault("tank_wavelengths", 1.0)              # written before README 'Tank size':
+        r.setdefault("damping_wavelengths", 0.5)           # the earlier default tank
+    done = {(r["case"], r["d_over_dp"], r["periods"], r["axi_momentum"], r["coefsound"], r["body_refine"],
+             r["tank_wavelengths"], r["damping_wavelengths"]) for r in rows}
     for spec in args.points:
         name, ns = spec.split(":")
         for n in (float(v) for v in ns.split(",")):
-            if (name, n, args.periods, args.form, args.coefsound, args.body_refine) in done:
+            if (name, n, args.periods, args.form, args.coefsound, args.body_refine, *case_tank(name)) in done:
                 continue
             r = one(name, n, args.periods, form=args.form, coefsound=args.coefsound, body_refine=args.body_refine,
                     cli_out=args.cli_out)

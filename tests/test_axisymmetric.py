@@ -139,8 +139,11 @@ def test_inviscid_cylinder_runs_through_with_the_near_axis_floor():
     # within 10 % of each other (measured 23.1 and 23.4 kg/s: separation at the sharp edge,
     # which an inviscid SPH run has too, not BEM's 4.0) and A33 within 25 % of BEM's 6.08 kg
     # (measured 6.55: coarse; the periods give 5.8 and 7.3).
+    # In the tank the figures were measured in (R + 1 wavelength, zone of 1/2, the default before
+    # README 'Tank size'): the subject is the floor, and this tank costs half the default one.
     case = load_case("cases/cylinder2.toml")
-    case = dataclasses.replace(case, forced_heave=dataclasses.replace(case.forced_heave, axi_axis_alpha=0.05))
+    case = dataclasses.replace(case, forced_heave=dataclasses.replace(
+        case.forced_heave, axi_axis_alpha=0.05, tank_wavelengths=1.0, damping_wavelengths=0.5))
     fs = forced.setup(case, dim="axi", d_over_dp=10, alpha=0.0)
     assert fs.settings.axis_alpha == 0.05 and fs.settings.alpha == 0.0
     run = forced.run(fs, 3, snapshot=False)

@@ -101,6 +101,20 @@ def test_heaving_section_2d_signs_and_magnitude(tmp_path):
         assert k in d
     np.testing.assert_allclose(d["kc"], 2 * math.pi * 0.03 / 0.2)
     assert d["body_refine"] == 2   # the default body lattice, dp/2
+    # the tank's return times: a wave reflected where the damping zone starts is back at the body
+    # after 2 (r_zone - R) / c_g, c_g = d omega / dk of omega^2 = g k tanh(k d) (here by central
+    # differences, to 1e-6), in periods; with this test's short zone (0.35 wavelengths) that is
+    # within the 3 periods simulated, and the run says so
+    tank = d["tank"]
+    k = 2 * math.pi / tank["wavelength"]
+    om = lambda q: math.sqrt(9.81 * q * math.tanh(q * 0.3))
+    cg = (om(k * (1 + 1e-5)) - om(k * (1 - 1e-5))) / (2e-5 * k)
+    assert abs(om(k) / w - 1) < 1e-9   # the wavelength is the radiated wave's
+    zone = tank["half_width"] - tank["damping_length"]
+    np.testing.assert_allclose(tank["return_periods"]["zone"], 2 * (zone - 0.1) / cg / 0.8, rtol=1e-6)
+    np.testing.assert_allclose(tank["return_periods"]["wall"], 2 * (tank["half_width"] - 0.1) / cg / 0.8, rtol=1e-6)
+    assert tank["return_periods"]["zone"] < 3
+    assert "damping zone is 0.35 wavelengths long" in r.stderr and "README, 'Tank size'" in r.stderr
     assert (tmp_path / "o" / "section2d_fh_2d_dodp10_q_inviscid.h5").exists()
     assert (tmp_path / "o" / "section2d_fh_2d_dodp10_q_inviscid_force.png").exists()
     # a repeated command reads the finished run back instead of running it again

@@ -139,7 +139,9 @@ def test_a_repeated_command_reads_back_the_area_range_and_ring_counts(tmp_path, 
     # area range (a dataset of /result, which the read-back once missed, reporting (1, 1) and
     # rewriting the file with it) and the splitting and merging counts
     case = tmp_path / "c.toml"
-    case.write_text(cyl_case.text)   # cylinder2's body in deep water, with a coarse BEM (seconds)
+    # cylinder2's body in deep water, with a coarse BEM (seconds), in the smaller tank of the
+    # earlier default (the subject is the read-back, not the tank)
+    case.write_text(cyl_case.text + "[forced_heave]\ntank_wavelengths = 1.0\ndamping_wavelengths = 0.5\n")
     args = ["forced-heave", str(case), "--axisymmetric", "--remesh", "--d-over-dp", "7", "--periods", "2",
             "--json", "--out", str(tmp_path / "o"), "--bem-file", str(cyl_nc)]
     first = CliRunner().invoke(cli, args)

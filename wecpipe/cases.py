@@ -125,8 +125,9 @@ class ForcedHeave:
 
     amplitude [m], period [s], d_over_dp (D/dp), alpha (artificial viscosity of the viscous
     run), periods simulated (the first is the ramp), analysis_periods (last whole periods
-    Fourier-analysed), tank_wavelengths (tank half-width = R + this x radiated wavelength),
-    damping_wavelengths (length of the damping zone at the tank's edge, in wavelengths),
+    Fourier-analysed), tank_wavelengths (tank half-width = R + this x radiated wavelength,
+    default 2), damping_wavelengths (length of the damping zone at the tank's edge, in
+    wavelengths, default 1: a shorter zone reflects enough to move Cd, README 'Tank size'),
     tank_depth [m] (0: the water depth, or max(draft + D, wavelength/2) in deep water),
     coefsound (c0 = coefsound sqrt(g depth)), boundary ("mdbc" or "dbc"), axi_momentum (the
     axisymmetric mode's form of [AX-2]: "ring", the corrected ring form and default;
@@ -148,8 +149,8 @@ class ForcedHeave:
     alpha: float
     periods: int
     analysis_periods: int
-    tank_wavelengths: float = 1.0
-    damping_wavelengths: float = 0.5
+    tank_wavelengths: float = 2.0
+    damping_wavelengths: float = 1.0
     tank_depth: float = 0.0
     coefsound: float = 15.0
     boundary: str = "mdbc"
@@ -402,8 +403,11 @@ def parse_case(text: str, fname: str = "<case>") -> Case:
     alpha = s.number("alpha", 0.01, ge=0, le=1)
     fperiods = s.integer("periods", 6, ge=2, le=1000)
     aperiods = s.integer("analysis_periods", 3, ge=1, le=1000)
-    tank_wl = s.number("tank_wavelengths", 1.0, gt=0, le=20)
-    damp_wl = s.number("damping_wavelengths", 0.5, gt=0, le=20)
+    # the default tank: a zone of one wavelength reflects a few per cent of the radiated wave and
+    # leaves cylinder1's per-period Cd steady; half a wavelength in a tank of R + 1 wavelength
+    # moved it from 1.4 to 0.93 by the fifth period (README, 'Tank size')
+    tank_wl = s.number("tank_wavelengths", ForcedHeave.tank_wavelengths, gt=0, le=20)
+    damp_wl = s.number("damping_wavelengths", ForcedHeave.damping_wavelengths, gt=0, le=20)
     tank_depth = s.number("tank_depth", 0.0, ge=0, unit="m")
     coefsound = s.number("coefsound", 15.0, ge=5, le=100)
     fh_boundary = s.choice("boundary", "mdbc", ("mdbc", "dbc"))

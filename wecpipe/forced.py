@@ -4,8 +4,10 @@ The body heaves z(t) = a sin(omega t), ramped in over the first period; the
 vertical fluid force on it is Fourier-analysed ([FH-1]..[FH-4]).
 
 Tank rule: the tank's half-width is R + tank_wavelengths x lambda (lambda the
-radiated wavelength at the forcing period and tank depth), with a damping zone
-over its outer damping_wavelengths x lambda; the depth is the case's water
+radiated wavelength at the forcing period and tank depth; default 2), with a damping
+zone over its outer damping_wavelengths x lambda (default 1: a zone of half a
+wavelength reflects enough of the radiated wave to move Cd once the reflection is
+back at the body, see return_times and README, 'Tank size'); the depth is the case's water
 depth, or max(draft + D, lambda/2) in deep water (the radiated wave has decayed
 to exp(-pi) = 4 % there), unless forced_heave.tank_depth says otherwise.
 In 3D an axisymmetric body can run on a quarter of the tank (symmetry planes
@@ -328,6 +330,19 @@ def tank_size(case: Case, omega, dp):
     lam = 2 * math.pi / float(wavenumber(np.array([omega]), depth, g)[0])
     half = math.ceil((b.radius + fh.tank_wavelengths * lam) / dp) * dp
     return depth, lam, half
+
+
+def return_times(fs: ForcedHeaveSetup, radius, gravity=9.81):
+    """When a wave reflected in the tank is back at the body, in forcing periods from the start:
+    {"zone": from where the damping zone starts, "wall": from the tank wall (through the zone
+    twice)}, at the group velocity of the radiated wave, c_g = (omega / 2k)(1 + 2kd / sinh 2kd),
+    over the path 2 (r - R) between the body's side R and the reflector r."""
+    k = 2 * math.pi / fs.wavelength
+    kd = k * fs.depth
+    cg = 0.5 * fs.omega / k * (1.0 + (2.0 * kd / math.sinh(2.0 * kd) if kd < 350 else 0.0))
+    period = 2 * math.pi / fs.omega
+    inner = fs.half_width - fs.damping_length
+    return {"zone": 2 * (inner - radius) / cg / period, "wall": 2 * (fs.half_width - radius) / cg / period}
 
 
 def lattice_offsets(shape, geometry, radius, draft, depth, dp):

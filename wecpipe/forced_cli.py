@@ -263,9 +263,17 @@ def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33
         if fs.axisymmetric:
             _echo("  warning: the axisymmetric mode is experimental (README, 'Axisymmetric mode'): checked on the "
                   "inviscid hemisphere (A33, B33 within 2 % of Capytaine at D/dp = 50) and on cylinder2, whose Cd "
-                  "converges at order about 2 with D/dp = 50 about 9 % above the limit (cylinder1's, at KC 0.57, not "
-                  "yet); particle areas drift without --remesh; --d-over-dp-sweep estimates the discretisation "
-                  "error of your body's Cd", as_json)
+                  "converged at order about 2 in the earlier, smaller tank, with D/dp = 50 about 9 % above the "
+                  "limit (cylinder1's, at KC 0.57, moved by a third with the tank: not yet converged; README, "
+                  "'Tank size'); particle areas drift without --remesh; --d-over-dp-sweep estimates the "
+                  "discretisation error of your body's Cd", as_json)
+        back = forced.return_times(fs, case.body.radius, case.water.gravity)
+        zone_wl = fs.damping_length / fs.wavelength
+        if zone_wl < 0.99 and back["zone"] < periods:
+            _echo(f"  warning: the damping zone is {zone_wl:.2g} wavelengths long: the part of the radiated wave it "
+                  f"reflects is back at the body after {back['zone']:.1f} periods, within the {periods} simulated, and "
+                  "moves the analysed force (cylinder1's per-period Cd fell from 1.4 to 0.93 with half a wavelength); "
+                  "forced_heave.damping_wavelengths >= 1 is the default (README, 'Tank size')", as_json)
         tag = (f"axi_dodp{d_dp:.4g}" if fs.axisymmetric else f"{fs.dim}d_dodp{d_dp:.4g}_{'q' if fs.quarter else 'f'}")
         if fs.body_refine != ForcedHeave.body_refine:   # a body lattice other than the default's
             tag += f"_body{fs.body_refine}"
@@ -297,6 +305,8 @@ def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33
                "steps": series["steps"], "periods": periods, "analysis_periods": n_analysis,
                "particle_area_range": list(series["area_range"]),
                "body_volume": fs.body_volume, "body_volume_exact": fs.body_volume_exact,
+               "tank": {"half_width": fs.half_width, "depth": fs.depth, "wavelength": fs.wavelength,
+                        "damping_length": fs.damping_length, "return_periods": back},
                "lattice_offsets": fs.offsets, "fluid_left_out": fs.cleared, "wall_force": fs.settings.wall_force,
                "body_refine": fs.body_refine, "remesh": fs.remesh,
                "axis_alpha": fs.settings.axis_alpha if fs.axisymmetric else None,
