@@ -34,18 +34,14 @@ from _common import ROOT, merge_rows, read, write
 
 from wecpipe import forced, hydro
 from wecpipe.cases import load_case
-from wecpipe.freqdomain import wavenumber
 
 NAME = "axi_tank_check"
 
 
-def group_velocity(omega, k, depth):
-    kd = k * depth
-    return 0.5 * omega / k * (1.0 + 2.0 * kd / math.sinh(2.0 * kd))
-
-
 def first_harmonic(t, eta, omega, t0, t1):
-    """Amplitude of the omega component of eta over [t0, t1] (a whole number of periods)."""
+    """Amplitude of the omega component of eta over [t0, t1] (a whole number of periods), from
+    the gauge's uniform samples in it. (fourier.fit_harmonics asks the record to reach the end
+    of its last period within 1 % of T, which gauges sampled every T/32 need not.)"""
     m = (t >= t0) & (t < t1)
     if m.sum() < 8:
         return float("nan")
@@ -63,17 +59,15 @@ def one(name, d_over_dp, periods, tank, damp):
     omega = 2 * math.pi / fh.period
     a33, b33, _fe = coeffs.at(np.array([omega]))
     fs = forced.setup(case, dim="axi", d_over_dp=d_over_dp, alpha=fh.alpha)
-    R = case.body.radius
-    k = wavenumber(omega, fs.depth, case.water.gravity)
-    lam = 2 * math.pi / k
-    cg = group_velocity(omega, k, fs.depth)
+    R, lam = case.body.radius, fs.wavelength
     inner = fs.half_width - fs.damping_length
     gauges = [R + 0.25 * lam, R + 0.5 * (inner - R), inner]
+    back = forced.return_times(fs, R)
     row = {"case": name, "d_over_dp": d_over_dp, "tank_wavelengths": tank, "damping_wavelengths": damp,
            "periods": periods, "dp": fs.dp, "particles": fs.counts["total"], "alpha": fh.alpha,
-           "half_width": fs.half_width, "damping_start": inner, "wavelength": lam, "group_velocity": cg,
-           "wall_return_periods": 2 * (fs.half_width - R) / cg / fh.period,
-           "zone_return_periods": 2 * (inner - R) / cg / fh.period,
+           "half_width": fs.half_width, "damping_start": inner, "wavelength": lam,
+           "group_velocity": forced.group_velocity(fs),
+           "wall_return_periods": back["wall"], "zone_return_periods": back["zone"],
            "kc": fs.kc, "a33_bem": float(a33[0]), "b33_bem": float(b33[0]), "gauges": gauges}
     print(f"{name} D/dp {d_over_dp:g}, tank {tank:g}:{damp:g} wavelengths: {row['particles']} particles, "
           f"radius {fs.half_width:.3f} m, a wave from the wall is back after "

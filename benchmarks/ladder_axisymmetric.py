@@ -36,6 +36,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import functools
 import json
 import math
 import time
@@ -51,6 +52,7 @@ from wecpipe.cases import load_case
 REFERENCE = {"cylinder2": {"sph": 1.50, "experiment": 1.4}, "cylinder1": {"sph": 1.65, "experiment": 1.5}}
 
 
+@functools.lru_cache(maxsize=None)
 def case_tank(name):
     """The tank the shipped case `name` runs in: (tank_wavelengths, damping_wavelengths). Rows
     from before README 'Tank size' ran in the earlier default (1, 0.5) and carry it."""

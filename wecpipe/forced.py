@@ -332,17 +332,21 @@ def tank_size(case: Case, omega, dp):
     return depth, lam, half
 
 
-def return_times(fs: ForcedHeaveSetup, radius, gravity=9.81):
-    """When a wave reflected in the tank is back at the body, in forcing periods from the start:
-    {"zone": from where the damping zone starts, "wall": from the tank wall (through the zone
-    twice)}, at the group velocity of the radiated wave, c_g = (omega / 2k)(1 + 2kd / sinh 2kd),
-    over the path 2 (r - R) between the body's side R and the reflector r."""
+def group_velocity(fs: ForcedHeaveSetup):
+    """Group velocity of the radiated wave in the tank, c_g = (omega / 2k)(1 + 2kd / sinh 2kd) [m/s]."""
     k = 2 * math.pi / fs.wavelength
     kd = k * fs.depth
-    cg = 0.5 * fs.omega / k * (1.0 + (2.0 * kd / math.sinh(2.0 * kd) if kd < 350 else 0.0))
-    period = 2 * math.pi / fs.omega
+    return 0.5 * fs.omega / k * (1.0 + (2.0 * kd / math.sinh(2.0 * kd) if kd < 350 else 0.0))
+
+
+def return_times(fs: ForcedHeaveSetup, radius):
+    """When a wave reflected in the tank is back at the body, in forcing periods from the start:
+    {"zone": from where the damping zone starts, "wall": from the tank wall (through the zone
+    twice)}, at the group velocity of the radiated wave over the path 2 (r - R) between the
+    body's side R and the reflector r."""
+    travel = group_velocity(fs) * 2 * math.pi / fs.omega   # metres in one period
     inner = fs.half_width - fs.damping_length
-    return {"zone": 2 * (inner - radius) / cg / period, "wall": 2 * (fs.half_width - radius) / cg / period}
+    return {"zone": 2 * (inner - radius) / travel, "wall": 2 * (fs.half_width - radius) / travel}
 
 
 def lattice_offsets(shape, geometry, radius, draft, depth, dp):

@@ -267,7 +267,7 @@ def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33
                   "limit (cylinder1's, at KC 0.57, moved by a third with the tank: not yet converged; README, "
                   "'Tank size'); particle areas drift without --remesh; --d-over-dp-sweep estimates the "
                   "discretisation error of your body's Cd", as_json)
-        back = forced.return_times(fs, case.body.radius, case.water.gravity)
+        back = forced.return_times(fs, case.body.radius)
         zone_wl = fs.damping_length / fs.wavelength
         if zone_wl < 0.99 and back["zone"] < periods:
             _echo(f"  warning: the damping zone is {zone_wl:.2g} wavelengths long: the part of the radiated wave it "
