@@ -35,7 +35,9 @@ Writes benchmarks/ladder_axisymmetric.json.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import dataclasses
+import fcntl
 import functools
 import json
 import math
@@ -47,6 +49,7 @@ from _common import HERE, ROOT, CliFailed, cli_json, write
 
 from wecpipe import forced, hydro
 from wecpipe.cases import load_case
+from wecpipe.io import to_jsonable
 
 # SPEC section 1: the paper's converged SPH Cd and the experimental / reference value
 REFERENCE = {"cylinder2": {"sph": 1.50, "experiment": 1.4}, "cylinder1": {"sph": 1.65, "experiment": 1.5}}
@@ -183,9 +186,47 @@ def convergence(rows):
     return out
 
 
-def save(rows):
-    write("ladder_axisymmetric", {"reference": REFERENCE, "runs": rows, "cost_at_50": costs(rows),
-                                  "cost_at_100": costs(rows, 100), "convergence": convergence(rows)})
+def normalise(rows):
+    """Rows as written by earlier versions of this script, with the fields they lacked."""
+    for r in rows:
+        r.setdefault("axi_momentum", "ring_uncorrected")   # written before the corrected form
+        r.setdefault("coefsound", 15.0)                    # written before --coefsound
+        r.setdefault("body_refine", 1)                     # written before body_refine (dp/1)
+        r.setdefault("tank_wavelengths", 1.0)              # written before README 'Tank size':
+        r.setdefault("damping_wavelengths", 0.5)           # the earlier default tank
+    return rows
+
+
+def load_rows():
+    path = HERE / "ladder_axisymmetric.json"
+    return normalise(json.loads(path.read_text())["runs"]) if path.exists() else []
+
+
+@contextlib.contextmanager
+def _locked():
+    """Exclusive lock of the ladder's JSON against another ladder process saving at the same time."""
+    with open(HERE / ".ladder_axisymmetric.lock", "a") as fh:
+        fcntl.flock(fh, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(fh, fcntl.LOCK_UN)
+
+
+def save(mine):
+    """Write the JSON: the rows on disk now, plus this process's new rows `mine` not yet among
+    them (compared as the JSON writes them). Two ladders may run side by side (one thread each):
+    each used to write back the rows it had read at its start, so the one that finished last
+    dropped the other's new rows (two were lost that way). Returns all rows."""
+    def canon(r):
+        return json.dumps(to_jsonable(normalise([dict(r)])[0]), sort_keys=True)
+    with _locked():
+        rows = load_rows()
+        have = {canon(r) for r in rows}
+        rows += [r for r in mine if canon(r) not in have]
+        write("ladder_axisymmetric", {"reference": REFERENCE, "runs": rows, "cost_at_50": costs(rows),
+                                      "cost_at_100": costs(rows, 100), "convergence": convergence(rows)})
+    return rows
 
 
 def main():
@@ -203,14 +244,7 @@ def main():
                     help="the run shares the CPU with another job: its wall time is kept, marked, and "
                          "left out of the cost extrapolation")
     args = ap.parse_args()
-    path = HERE / "ladder_axisymmetric.json"
-    rows = json.loads(path.read_text())["runs"] if path.exists() else []
-    for r in rows:
-        r.setdefault("axi_momentum", "ring_uncorrected")   # written before the corrected form
-        r.setdefault("coefsound", 15.0)                    # written before --coefsound
-        r.setdefault("body_refine", 1)                     # written before body_refine (dp/1)
-        r.setdefault("tank_wavelengths", 1.0)              # written before README 'Tank size':
-        r.setdefault("damping_wavelengths", 0.5)           # the earlier default tank
+    rows, mine = load_rows(), []
     done = {(r["case"], r["d_over_dp"], r["periods"], r["axi_momentum"], r["coefsound"], r["body_refine"],
              r["tank_wavelengths"], r["damping_wavelengths"]) for r in rows}
     for spec in args.points:
@@ -222,15 +256,15 @@ def main():
                     cli_out=args.cli_out)
             if args.shared_cpu:
                 r["shared_cpu"] = True
-            rows.append(r)
+            mine.append(r)
             msg = (f"A33 = {r['added_mass']:.3g} kg (BEM {r['a33_bem']:.3g}), Cd = {r['drag_coefficient']:.3g} "
                    f"+- {r['spread']['drag_coefficient']:.2g} (paper SPH {REFERENCE[name]['sph']}), "
                    f"areas {[round(v, 2) for v in r['particle_area_range']]}" if r["status"] == "ok" else r["status"])
             wall = f"{r['wall_time_s']:.0f} s" if r.get("wall_time_s") is not None else "wall time not recorded"
             print(f"{name} axi D/dp = {n:g}, body dp/{r['body_refine']} ({r.get('particles', '?')} particles): {msg}; {wall}",
                   flush=True)
-            save(rows)
-    save(rows)   # also when every point was done: the summary follows the code
+            rows = save(mine)
+    rows = save(mine)   # also when every point was done: the summary follows the code
     for c, e in convergence(rows).items():
         if e is None:
             continue
