@@ -204,13 +204,11 @@ def load_rows():
 
 @contextlib.contextmanager
 def _locked():
-    """Exclusive lock of the ladder's JSON against another ladder process saving at the same time."""
+    """Exclusive lock of the ladder's JSON against another ladder process saving at the same
+    time (closing the file releases it)."""
     with open(HERE / ".ladder_axisymmetric.lock", "a") as fh:
         fcntl.flock(fh, fcntl.LOCK_EX)
-        try:
-            yield
-        finally:
-            fcntl.flock(fh, fcntl.LOCK_UN)
+        yield
 
 
 def save(mine):
