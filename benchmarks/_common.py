@@ -1,4 +1,6 @@
 """Helpers for benchmark scripts: figures are printed and written as JSON beside the script."""
+import contextlib
+import fcntl
 import json
 import os
 import platform
@@ -38,6 +40,26 @@ def write(name, data):
     write_json(path, {"machine": machine(), **data})
     print(f"wrote {path}")
     return path
+
+
+@contextlib.contextmanager
+def locked(name):
+    """Exclusive lock on the writers of HERE / name.json (the file .name.lock beside it; closing
+    it releases the lock). Two runs of one benchmark side by side each read the JSON at their
+    start; a writer that wrote back those rows dropped the other's new ones."""
+    with open(HERE / f".{name}.lock", "a") as fh:
+        fcntl.flock(fh, fcntl.LOCK_EX)
+        yield
+
+
+def update(name, build):
+    """Read-modify-write of HERE / name.json under `locked(name)`: build(doc on disk now, {} when
+    there is none) returns the new document, which is written (with `machine`) and returned. Use
+    it, not read() then write(), wherever another run may have written rows meanwhile."""
+    with locked(name):
+        data = build(read(name))
+        write(name, data)
+    return data
 
 
 def best_of(fn, n=5):

@@ -30,7 +30,7 @@ import math
 import time
 
 import numpy as np
-from _common import ROOT, merge_rows, read, write
+from _common import ROOT, merge_rows, read, update
 
 from wecpipe import forced, hydro
 from wecpipe.cases import load_case
@@ -125,9 +125,8 @@ def main():
         if any(key(r) == k and r.get("status") == "ok" for r in rows):
             continue
         new = one(args.case, args.d_over_dp, args.periods, tank, damp)
-        # reread: another run of this script may have written rows meanwhile
-        rows = merge_rows(read(NAME).get("runs", []), [new], key)
-        write(NAME, {"runs": rows})
+        # merged into the rows on disk now: another run of this script may have written some meanwhile
+        rows = update(NAME, lambda old: {"runs": merge_rows(old.get("runs", []), [new], key)})["runs"]
     report(rows)
 
 

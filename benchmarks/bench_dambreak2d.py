@@ -33,7 +33,7 @@ import time
 import numpy as np
 from scipy.optimize import minimize_scalar
 
-from _common import merge_rows, read, write
+from _common import merge_rows, read, update, write
 
 from wecpipe import sph
 
@@ -149,5 +149,5 @@ for n in [int(v) for v in args.n.split(",")]:
         report(row)
         out["runs"].append(row)
 # rows of resolutions not rerun now are kept from the earlier JSON
-out["runs"] = merge_rows(read("bench_dambreak2d").get("runs", []), out["runs"], lambda r: (r["n_across"], r["boundary"]))
-write("bench_dambreak2d", out)
+update("bench_dambreak2d",
+       lambda old: {**out, "runs": merge_rows(old.get("runs", []), out["runs"], lambda r: (r["n_across"], r["boundary"]))})

@@ -38,7 +38,7 @@ import math
 
 import numpy as np
 
-from _common import merge_rows, read, write
+from _common import merge_rows, update
 from hemisphere_axisymmetric import case_text
 from hemisphere_energy_axisymmetric import PERIOD, first_harmonic
 
@@ -138,7 +138,6 @@ def main(argv=None):
     if args.periods < 4:
         raise SystemExit(f"--periods = {args.periods}: must be >= 4 (ramp, two to reach the gauges, one to analyse)")
     floats = lambda s: [float(v) for v in s.split(",") if v.strip()]
-    rows = list(read(NAME).get("runs", []))
     key = lambda r: (r["d_over_dp"], r["boundary"], r["wall_force"], r.get("body_refine", 1), r["amplitude"], r["delta"],
                      r["coefsound"], r["periods"])
     for n, b, wf, k, a, d, c in itertools.product(floats(args.d_over_dp), args.boundary.split(","),
@@ -156,12 +155,12 @@ def main(argv=None):
               f"{row['radiation_damping_from_wave']:.4g}); against Ursell (|eta|/a {row['ursell_eta_over_a']:.4f}, "
               f"B33 {row['ursell_radiation_damping']:.4g}): B33 {row['error_radiation_damping']:+.1%}, "
               f"wave {row['error_eta']:+.1%}", flush=True)
-        rows = merge_rows(rows, [row], key)
-        write(NAME, {"command": "python benchmarks/energy_budget_2d.py "
-                                + " ".join(argv if argv is not None else __import__("sys").argv[1:]),
-                     "note": "issues 5/6: inviscid 2D forced heave of the half-immersed circle R = 2.5 m, T = 3.2 s: "
-                             "power put in by the body against the radiated waves' energy flux at x = 5-8 m",
-                     "runs": rows})
+        # merged into the rows on disk now (another run may have added some since this one started)
+        update(NAME, lambda old: {
+            "command": "python benchmarks/energy_budget_2d.py " + " ".join(argv if argv is not None else __import__("sys").argv[1:]),
+            "note": "issues 5/6: inviscid 2D forced heave of the half-immersed circle R = 2.5 m, T = 3.2 s: "
+                    "power put in by the body against the radiated waves' energy flux at x = 5-8 m",
+            "runs": merge_rows(old.get("runs", []), [row], key)})
 
 
 if __name__ == "__main__":

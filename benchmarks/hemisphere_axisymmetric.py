@@ -27,7 +27,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from _common import ROOT, merge_rows, read, write
+from _common import ROOT, merge_rows, update
 
 NAME = "hemisphere_axisymmetric"
 
@@ -80,8 +80,6 @@ def main(argv=None):
     ap.add_argument("--coefsound", type=float, default=15.0, help="forced_heave.coefsound (c0 / sqrt(g d))")
     ap.add_argument("--body-refine", default="2", help="forced_heave.body_refine: K1,K2,... (body spacing dp/K; default 2)")
     args = ap.parse_args(argv)
-    old = read(NAME)
-    rows = list(old.get("runs", []))
     key = lambda r: (r["d_over_dp"], r.get("amplitude", 0.25), r["periods"], r["tank_wavelengths"],
                      r["damping_wavelengths"], r["axi_momentum"], r.get("coefsound", 15.0), r.get("body_refine", 1))
     grid = [(float(v), int(k)) for v in args.d_over_dp.split(",") for k in args.body_refine.split(",")]
@@ -96,13 +94,14 @@ def main(argv=None):
                   + ", ".join(f"{e:+.1%}" for e in row["per_period_error_radiation_damping"]), flush=True)
         else:
             print(f"D/dp {n:g}, body dp/{k}: {row['status']}", flush=True)
-        rows = merge_rows(rows, [row], key)
-        keep = {k: v for k, v in old.items() if k not in ("machine", "runs", "command", "note")}
-        write(NAME, {"command": "python benchmarks/hemisphere_axisymmetric.py " + " ".join(sys.argv[1:] if argv is None else argv),
-                     "note": "issue 6 (c): the hemisphere (R = 2.5 m, centre at the still level) inviscid, "
-                             "T = 3.2 s, a = 0.25 m, tank depth 8 m (lambda/2), against Capytaine in deep water; "
-                             "errors are SPH / BEM - 1; per-period values show the run-to-run scatter",
-                     "runs": rows, **keep})
+        # merged into the document on disk now (another run may have added rows since this one started)
+        update(NAME, lambda old: {
+            "command": "python benchmarks/hemisphere_axisymmetric.py " + " ".join(sys.argv[1:] if argv is None else argv),
+            "note": "issue 6 (c): the hemisphere (R = 2.5 m, centre at the still level) inviscid, "
+                    "T = 3.2 s, a = 0.25 m, tank depth 8 m (lambda/2), against Capytaine in deep water; "
+                    "errors are SPH / BEM - 1; per-period values show the run-to-run scatter",
+            "runs": merge_rows(old.get("runs", []), [row], key),
+            **{k: v for k, v in old.items() if k not in ("machine", "runs", "command", "note")}})
 
 
 if __name__ == "__main__":

@@ -36,7 +36,7 @@ import math
 
 import numpy as np
 
-from _common import merge_rows, read, write
+from _common import merge_rows, read, update
 from hemisphere_axisymmetric import case_text
 
 from wecpipe import cases, forced
@@ -149,15 +149,20 @@ def main(argv=None):
               + ", ".join(f"{e:+.1%}" for e in row["eta_error"])
               + f"; P_in / P_BEM = {row['power_in_over_bem']:.2f}, P_wave / P_BEM = {row['power_wave_over_bem']:.2f}",
               flush=True)
-        rows = merge_rows(rows, [row], key)
-        write(NAME, {"command": "python benchmarks/hemisphere_energy_axisymmetric.py "
-                                + " ".join(argv if argv is not None else __import__("sys").argv[1:]),
-                     "note": "issue 6 (c): energy budget of the hemisphere's inviscid forced heave (axisymmetric, "
-                             "T = 3.2 s, a = 0.25 m): power put in by the body against the power carried by the "
-                             "radiated wave (gauges at 7.5 and 10 m), both over Capytaine's 1/2 B33 omega^2 a^2",
-                     "runs": rows})
+        # merged into the rows on disk now (another run may have added some since this one started),
+        # each against the same reference as at the start
+        rows = update(NAME, lambda old: {
+            "command": "python benchmarks/hemisphere_energy_axisymmetric.py "
+                       + " ".join(argv if argv is not None else __import__("sys").argv[1:]),
+            "note": "issue 6 (c): energy budget of the hemisphere's inviscid forced heave (axisymmetric, "
+                    "T = 3.2 s, a = 0.25 m): power put in by the body against the power carried by the "
+                    "radiated wave (gauges at 7.5 and 10 m), both over Capytaine's 1/2 B33 omega^2 a^2",
+            "runs": merge_rows([against_bem(r, reference(ref_cache, r["depth"])) for r in old.get("runs", [])],
+                               [row], key)})["runs"]
     if not args.d_over_dp.strip():
-        write(NAME, {**read(NAME), "runs": rows})
+        update(NAME, lambda old: {**old, "runs": [against_bem(r, reference(ref_cache, r["depth"]))
+                                                  for r in old.get("runs", [])]})
+        rows = read(NAME)["runs"]
         for r in rows:
             print(f"D/dp {r['d_over_dp']:g} {r['boundary']}, body dp/{r.get('body_refine', 1)}: B33 {r['error_radiation_damping']:+.1%}, "
                   f"A33 {r['error_added_mass']:+.1%}; P_in / P_BEM = {r['power_in_over_bem']:.2f}, "

@@ -35,9 +35,7 @@ Writes benchmarks/ladder_axisymmetric.json.
 from __future__ import annotations
 
 import argparse
-import contextlib
 import dataclasses
-import fcntl
 import functools
 import json
 import math
@@ -45,7 +43,7 @@ import time
 from pathlib import Path
 
 import numpy as np
-from _common import HERE, ROOT, CliFailed, cli_json, write
+from _common import HERE, ROOT, CliFailed, cli_json, locked, write
 
 from wecpipe import forced, hydro
 from wecpipe.cases import load_case
@@ -202,15 +200,6 @@ def load_rows():
     return normalise(json.loads(path.read_text())["runs"]) if path.exists() else []
 
 
-@contextlib.contextmanager
-def _locked():
-    """Exclusive lock of the ladder's JSON against another ladder process saving at the same
-    time (closing the file releases it)."""
-    with open(HERE / ".ladder_axisymmetric.lock", "a") as fh:
-        fcntl.flock(fh, fcntl.LOCK_EX)
-        yield
-
-
 def save(mine):
     """Write the JSON: the rows on disk now, plus this process's new rows `mine` not yet among
     them (compared as the JSON writes them). Two ladders may run side by side (one thread each):
@@ -218,7 +207,7 @@ def save(mine):
     dropped the other's new rows (two were lost that way). Returns all rows."""
     def canon(r):
         return json.dumps(to_jsonable(normalise([dict(r)])[0]), sort_keys=True)
-    with _locked():
+    with locked("ladder_axisymmetric"):
         rows = load_rows()
         have = {canon(r) for r in rows}
         rows += [r for r in mine if canon(r) not in have]

@@ -28,7 +28,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from _common import HERE, ROOT, CliFailed, cli_json, merge_rows, read, write
+from _common import HERE, ROOT, CliFailed, cli_json, merge_rows, read, update
 
 ap = argparse.ArgumentParser()
 ap.add_argument("--dim", default="2")
@@ -45,13 +45,13 @@ name_json = f"study_forced_heave_{args.dim}d"
 def save(section, key, runs):
     """Merge `runs` (by D/dp) into out[section][key] of the JSON as it is on disk now (another
     invocation may have written other rows meanwhile), write it, return the merged document."""
-    old = read(name_json)
-    doc = {"dim": int(args.dim), "cd": old.get("cd", {}), "sphere": old.get("sphere", {})}
-    # rows by D/dp and body lattice (rows from before body_refine ran with the body at dp)
-    doc[section][key] = merge_rows(doc[section].get(key, []), runs,
-                                   lambda r: (float(f"{r['d_over_dp']:.6g}"), r.get("body_refine", 1)))
-    write(name_json, doc)
-    return doc
+    def build(old):
+        doc = {"dim": int(args.dim), "cd": old.get("cd", {}), "sphere": old.get("sphere", {})}
+        # rows by D/dp and body lattice (rows from before body_refine ran with the body at dp)
+        doc[section][key] = merge_rows(doc[section].get(key, []), runs,
+                                       lambda r: (float(f"{r['d_over_dp']:.6g}"), r.get("body_refine", 1)))
+        return doc
+    return update(name_json, build)
 
 
 out = None
@@ -184,10 +184,12 @@ def cost_estimate(doc):
 if out is None:
     out = read(name_json)
 if out and out.get("cd"):
-    est = cost_estimate(out)
-    if est:
-        out["cost_estimate"] = est
-        doc = {k: v for k, v in out.items() if k != "machine"}
-        write(name_json, doc)
+    def with_estimate(old):
+        doc = {k: v for k, v in old.items() if k != "machine"}
+        est = cost_estimate(old)
+        if est:
+            doc["cost_estimate"] = est
+        return doc
+    out = update(name_json, with_estimate)
 if out:
     plot(out, HERE / f"{name_json}.png")
