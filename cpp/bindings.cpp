@@ -88,6 +88,7 @@ PYBIND11_MODULE(_core, m) {
 
         .def_readwrite("relax_until", &Params::relax_until).def_readwrite("relax_rate", &Params::relax_rate)
         .def_readwrite("reuse_lists", &Params::reuse_lists)
+        .def_readwrite("half_pairs", &Params::half_pairs)
         .def_readwrite("list_skin", &Params::list_skin)
         .def_readwrite("list_skin_auto", &Params::list_skin_auto)
         .def_readwrite("list_skin_max", &Params::list_skin_max)

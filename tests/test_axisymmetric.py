@@ -72,11 +72,14 @@ def test_near_axis_blend_is_local_and_keeps_the_lattice_at_rest():
     # the fluid pairs blend from the uncorrected ring form of [AX-2] to the area form. It must
     # change nothing beyond 2h (bitwise: the same arithmetic), change the near-axis accelerations,
     # and keep the lattice at rest as the ring form does: the same 1e-3 bound on |a_r| r / (P/rho)
-    # as above (the area form gives zero for uniform pressure on the mirrored lattice).
+    # as above (the area form gives zero for uniform pressure on the mirrored lattice). The blend
+    # evaluates every pair from each end (Params::half_pairs does not apply to it), so the ring
+    # form it is compared with bitwise does too (as by default).
     tank = axiverify.cylindrical_tank(0.3, 0.3, 0.01)
     acc, arr = [], []
     for form in ("ring_uncorrected", "blend"):
-        sim = sph.make_simulation(dataclasses.replace(tank.settings, axi_momentum=form), tank.particles)
+        sim = sph.make_simulation(dataclasses.replace(tank.settings, axi_momentum=form, half_pairs=False),
+                                  tank.particles)
         sim.compute_rates()
         a = sim.arrays()
         order = np.argsort(a["id"])

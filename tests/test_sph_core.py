@@ -50,12 +50,12 @@ def test_neighbour_search_equals_brute_force(dim, periodic):
     assert cell.sum() > 0
 
 
-def _dam_break(dim, dp, reuse_lists=True, boundary="dbc", list_skin="auto"):
+def _dam_break(dim, dp, reuse_lists=True, boundary="dbc", list_skin="auto", half_pairs=True):
     """A small dam break (column 0.1 x 0.2 m, 3D 0.1 m wide) with DBC (or mDBC) walls."""
     a = 0.1
     hi = (6 * a, a if dim == 3 else 0.0, 3 * a)
     st = sph.SolverSettings(dim=dim, dp=dp, c0=20 * math.sqrt(9.81 * 2 * a), lo=(0, 0, 0), hi=hi,
-                            reuse_lists=reuse_lists, boundary=boundary, list_skin=list_skin)
+                            reuse_lists=reuse_lists, boundary=boundary, list_skin=list_skin, half_pairs=half_pairs)
     lay = sph.wall_layers(dp, dim)
     fl = sph.lattice((0, 0, 0), (a, hi[1], 2 * a), dp, dim)
     wa = sph.box_walls((0, 0, 0), hi, dp, dim, lay)
@@ -402,14 +402,14 @@ import sys, numpy as np
 sys.path.insert(0, {tests!r})
 from test_sph_core import _dam_break
 out = {{}}
-for dim, boundary in ((2, "mdbc"), (3, "dbc")):
-    sim = _dam_break(dim, 0.005 if dim == 2 else 0.02, boundary=boundary)
+for dim, boundary, half in ((2, "mdbc", False), (3, "dbc", False), (2, "dbc", True)):
+    sim = _dam_break(dim, 0.005 if dim == 2 else 0.02, boundary=boundary, half_pairs=half)
     for _ in range(40):
         sim.step()
     a = sim.arrays()
     o = np.argsort(a["id"])
     for k in ("x", "z", "vx", "vz", "rho"):
-        out[f"{{dim}}{{k}}"] = a[k][o]
+        out[f"{{dim}}{{boundary}}{{half}}{{k}}"] = a[k][o]
 np.savez({path!r}, **out)
 """
 
@@ -418,8 +418,11 @@ def test_one_and_two_threads_give_the_same_state(tmp_path):
     # the parallel loops on one and on two threads (child processes, whatever the suite's own
     # OMP_NUM_THREADS): a race (two threads writing one particle's sums) would show as an error of
     # the size of the sums themselves. Each particle's sums run over its own neighbour list in the
-    # same order whatever the thread count, so the states after 40 steps of a dam break (2D mDBC, 3D DBC) agree to round-off: measured identical;
-    # 1e-9 relative as in test_stored_neighbour_lists_give_the_state_of_fresh_searches
+    # same order whatever the thread count, so the states after 40 steps of a dam break (2D mDBC,
+    # 3D DBC) agree to round-off: measured identical; 1e-9 relative as in
+    # test_stored_neighbour_lists_give_the_state_of_fresh_searches. With each fluid pair once
+    # (half_pairs, the third run) a particle's partners' ends come from the threads' sums, whose
+    # split changes with the thread count: the same bound.
     import os
     import subprocess
     import sys
@@ -432,3 +435,75 @@ def test_one_and_two_threads_give_the_same_state(tmp_path):
         states.append(dict(np.load(path)))
     for k, v in states[0].items():
         np.testing.assert_allclose(states[1][k], v, rtol=1e-9, atol=1e-9 * np.abs(v).max(), err_msg=k)
+
+
+def _half_and_gather_rates(make, steps):
+    """Rates with each fluid pair once (half_pairs) and from each end, after `steps` steps from
+    the same start (the two states differ by round-off only)."""
+    out = []
+    for half in (True, False):
+        sim = make(half)
+        for _ in range(steps):
+            sim.step()
+        sim.compute_rates()
+        out.append((np.array(sim.last_acceleration()), np.array(sim.last_density_rate()), np.array(sim.arrays()["id"])))
+    return out
+
+
+def _forced_heave_sim(dim, d_over_dp, tank, half):
+    import dataclasses
+    from pathlib import Path
+
+    from wecpipe import forced
+    from wecpipe.cases import load_case
+    case = load_case(Path(__file__).resolve().parents[1] / "cases" / "cylinder2.toml")
+    case = dataclasses.replace(case, forced_heave=dataclasses.replace(case.forced_heave, tank_wavelengths=tank,
+                                                                      damping_wavelengths=tank / 2))
+    fs = forced.setup(case, d_over_dp=d_over_dp, dim=dim)
+    sim = sph.make_simulation(dataclasses.replace(fs.settings, half_pairs=half), fs.particles)
+    t, z, v = forced.motion_table(fs.omega, fs.amplitude, 10.0)
+    zz = np.zeros_like(t)
+    sim.set_motion(0, t, zz, zz, z, zz, zz, v, [0.0, 0.0, 0.0])
+    return sim
+
+
+def _periodic_box_sim(half):
+    import dataclasses
+    dp = 0.02
+    st, pts, n = _lattice_box(3, dp, 10)
+    rng = np.random.default_rng(5)
+    ps = sph.ParticleSet(pts + rng.normal(0, 0.1 * dp, pts.shape), rng.normal(0, 0.05, (n, 3)),
+                         1000.0 + rng.normal(0, 1.0, n), np.full(n, 1000 * dp ** 3), np.zeros(n, np.int32),
+                         np.full(n, -1, np.int32), 0)
+    return sph.make_simulation(dataclasses.replace(st, half_pairs=half), ps)
+
+
+_HALF_CONFIGS = {
+    "dambreak2d_dbc": (lambda half: _dam_break(2, 0.01, boundary="dbc", half_pairs=half), 30),
+    "dambreak2d_mdbc": (lambda half: _dam_break(2, 0.01, boundary="mdbc", half_pairs=half), 30),
+    "dambreak3d_dbc": (lambda half: _dam_break(3, 0.025, boundary="dbc", half_pairs=half), 20),
+    "periodic3d": (_periodic_box_sim, 20),
+    "axisymmetric": (lambda half: _forced_heave_sim("axi", 12, 0.5, half), 30),
+    "quarter3d": (lambda half: _forced_heave_sim(3, 7, 0.3, half), 3),
+}
+
+
+@pytest.mark.parametrize("config", list(_HALF_CONFIGS))
+def test_half_pairs_give_the_rates_of_the_gather_form(config):
+    # Each fluid-fluid pair evaluated once for both ends (Params::half_pairs, experimental): b's
+    # end of [SPH-2]..[SPH-5] (and of [AX-1], [AX-2]: the ring weight r_a / r_b, the hoop vector,
+    # the Fourtakas difference at -x) comes from the same evaluation as a's, and for a mirror
+    # image b sees a's image with the mirrored components kept. Against every pair from each end
+    # only the order of the sums may differ. The pressure terms are large against what they sum
+    # to, so round-off shows at about 1e-11 of the largest rate after some steps (measured 3e-11
+    # in the axisymmetric tank, 1e-12 in 2D, 8e-13 in the 3D quarter tank); 1e-9 leaves room and
+    # still catches a wrong sign or a missing end, which would be of the size of the rates.
+    # Configurations: DBC and mDBC walls, a periodic box (wrapped pairs), the axisymmetric forced
+    # heave of cylinder2 (mirror images across the axis, a particle's own image) and the 3D
+    # quarter tank (two mirror planes), after steps that move the particles off the lattice.
+    make, steps = _HALF_CONFIGS[config]
+    (acc_h, dr_h, id_h), (acc_g, dr_g, id_g) = _half_and_gather_rates(make, steps)
+    np.testing.assert_array_equal(id_h, id_g)
+    assert np.abs(dr_g).max() > 0
+    assert np.abs(acc_h - acc_g).max() <= 1e-9 * np.abs(acc_g).max()
+    assert np.abs(dr_h - dr_g).max() <= 1e-9 * np.abs(dr_g).max()

@@ -203,6 +203,9 @@ class SolverSettings:
     axisymmetric: bool = False   # dim 2 as the meridian plane (r = x >= 0, z), SPEC section 5b
     relax: tuple = ()            # (until [s], rate [1/s]): start-up relaxation of all fluid velocities
     reuse_lists: bool = True     # neighbour lists (to 2h + skin) serve later stages and steps while valid
+    # each fluid-fluid pair evaluated once for both ends (Params::half_pairs, experimental: faster
+    # on one thread, not yet on two); False, the default: from each end
+    half_pairs: bool = False
     # that skin in units of h, or "auto": chosen again at each gather from the drift rate, in
     # [0.05, 0.3] h (Simulation::choose_skin; about 0.05 h in forced heave, 0.15-0.2 h in a dam break)
     list_skin: float | str = "auto"
@@ -253,6 +256,7 @@ def make_simulation(settings: SolverSettings, particles: ParticleSet):
     if settings.relax:
         p.relax_until, p.relax_rate = (float(v) for v in settings.relax)
     p.reuse_lists = bool(settings.reuse_lists)
+    p.half_pairs = bool(settings.half_pairs)
     if settings.list_skin == "auto":
         p.list_skin, p.list_skin_max, p.list_skin_auto = LIST_SKIN_AUTO + (True,)
     elif isinstance(settings.list_skin, (str, bool)) or not 0.0 <= settings.list_skin <= 1.0:

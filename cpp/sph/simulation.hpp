@@ -95,6 +95,14 @@ struct Params {
     // the last lists saw (Simulation::choose_skin); off: list_skin throughout
     bool list_skin_auto = false;
     double list_skin_max = 0.3;
+    // fluid-fluid pairs once each (half lists, b > a, and a particle's own mirror image): the
+    // pair's terms for both ends from one evaluation, b's end into per-thread sums (interact).
+    // Off (the default): every pair twice, once from each end, in the SIMD gather loop. Only the
+    // order of the sums differs; the near-axis blend and area forms of [AX-2] (axi_momentum 1,
+    // 2) always gather. Measured on cylinder2's axisymmetric forced heave (D/dp 30 and 50, this
+    // 2-core machine, beside another job): 1.04-1.39x faster on one thread, 0.9-1.2x on two, so
+    // not yet the default (issue 6 note, session 23)
+    bool half_pairs = false;
 };
 
 // Prescribed rigid-body motion: displacement and velocity tabulated in time (linear interpolation).
@@ -429,7 +437,11 @@ public:
 
 private:
     double b_eos_ = 0.0, eta2_ = 0.0;
-    std::vector<double> acc_x_, acc_y_, acc_z_, arho_, visc_, press_, inv_rho_, press_r2_;
+    std::vector<double> acc_x_, acc_y_, acc_z_, arho_, visc_, press_, inv_rho_, press_r2_, inv_x_;
+    // interact's half-list pass (Params::half_pairs): per thread, per particle the fluid pairs' sums
+    std::vector<double> half_sums_;
+    // ar, ax, ay, az, qa, qz, vmax and a pad: one particle's sums in one cache line
+    static constexpr int HALF_SUMS = 8;
     std::vector<double> rho_n_, vx_n_, vy_n_, vz_n_;
     std::vector<double> scratch_;
     std::vector<int> iscratch_;
@@ -725,6 +737,125 @@ private:
         });
     }
 
+    // Params::half_pairs, interact's first pass (called by every thread of its parallel region;
+    // ends at the barrier of its loop): each fluid-fluid pair once, from the end with the lower
+    // index (a's own mirror images from a), its terms for both ends from the one evaluation.
+    // a's end is summed in registers, b's into this thread's half_sums_; interact adds up the
+    // threads' sums per particle. b sees a (or a's image) at d_b = -S d, S = diag(sx, sy, 1) the
+    // image's signs (a mirrored component keeps its sign), with the same r2, W, F and v_ab . r_ab
+    // (the image's velocity signs cancel); in [AX-2] b's ring weight is r_a' / r_b, r_a' = sx x_a
+    // signed for an image; the Fourtakas difference is taken at -x. Without stored lists to reuse
+    // it gathers them, keeps fluid a's fluid pairs with b > a (or a's own images), and stores them.
+    void half_pass(bool reuse, bool store, double cut, double margin, int tid, PairList& fl, PairList& bl) {
+        const std::int64_t n = static_cast<std::int64_t>(size());
+        const std::size_t nn = static_cast<std::size_t>(n);
+        double* hs = half_sums_.data() + static_cast<std::size_t>(tid) * HALF_SUMS * nn;
+        std::fill(hs, hs + HALF_SUMS * nn, 0.0);   // this thread's block: no other thread writes it
+        const double h = p.h, c0 = p.c0, eta2 = eta2_, s2 = kernel.support2;
+        const bool axi = p.axisymmetric, mdbc = p.boundary == 1;
+        const bool fourtakas = p.diffusion == static_cast<int>(Diffusion::FOURTAKAS);
+        const bool diffuse = p.diffusion != static_cast<int>(Diffusion::NONE) && p.delta > 0;
+        const double dif = diffuse ? 2.0 * p.delta * h * c0 : 0.0;
+        const double hyd = fourtakas ? p.rho0 * p.gravity / b_eos_ : 0.0, rho0 = p.rho0;
+        const double axf = axi ? 1.0 : 0.0, w_ring = axi ? 1.0 : 0.0, w_area = axi ? 0.0 : 1.0;
+        const bool wrap = grid.periodic[0] || grid.periodic[1] || grid.periodic[2];
+        const double inv_h = 1.0 / h, fk_c = -5.0 * kernel.alpha / (h * h);
+        const double alpha_v = p.alpha, axa = axi ? p.axis_alpha : 0.0, inv_2h = 0.5 * inv_h;
+        const double* xs = x.data();
+        const double* zs = z.data();
+        const double* rhos = rho.data();
+        const double* pms = pm_;
+        const double* irs = inv_rho_.data();
+        const double* prs = press_.data();
+        const double* pr2s = press_r2_.data();
+        const double* ixs = inv_x_.data();
+        // one contiguous range per thread: in cell order most of b's ends fall in the thread's own
+        // range (chunks of 64 dealt round-robin measured slower on two threads), and which
+        // thread sums which pair is fixed by the thread count, so a run repeats bitwise on as
+        // many threads (a dynamic schedule changed the last bits from run to run)
+#pragma omp for schedule(static)
+        for (std::int64_t a = 0; a < n; ++a) {
+            const bool fluid_a = kind[a] == FLUID;
+            if (!fluid_a && mdbc) continue;
+            const std::int64_t* fe;
+            std::size_t nfl;
+            if (reuse) {
+                fe = lists_.fluid(a); nfl = static_cast<std::size_t>(lists_.nf[a]);
+            } else {
+                fl.clear(); bl.clear();
+                gather_pairs(a, !fluid_a, cut, margin, fl, bl);
+                if (fluid_a) {
+                    std::size_t k2 = 0;
+                    for (std::size_t k = 0; k < fl.n; ++k) {
+                        const std::int64_t e = fl.e[k], b = e & INDEX_MASK;
+                        if (b > a || (b == a && (e & (MIRROR_X | MIRROR_Y)))) fl.e[k2++] = e;
+                    }
+                    fl.n = k2;
+                }
+                if (store) lists_.put(tid, a, fl, bl);
+                fe = fl.e.data(); nfl = fl.n;
+            }
+            if (!fluid_a) continue;
+            const double xa = x[a], ya = y[a], za = z[a], vxa = vx[a], vya = vy[a], vza = vz[a];
+            const double rhoa = rho[a], pa = press_[a], pa_r2 = press_r2_[a], inv_rhoa = inv_rho_[a];
+            const double inv_xa = ixs[a], ma = pms[a];
+            double ar = 0, ax = 0, ay = 0, az = 0, qa = 0, qz = 0, vm = 0;
+            bool big = false;
+            for (std::size_t k = 0; k < nfl; ++k) {
+                const PairTerms q = pair_terms(xa, ya, za, vxa, vya, vza, fe[k], wrap, inv_h, fk_c);
+                const std::int64_t b = q.b;
+                const double dx = q.dx, dy = q.dy, dz = q.dz, r2 = q.r2, sx = q.sx, sy = q.sy, fk = q.fk, vr = q.vr;
+                const double mb = pms[b], rhob = rhos[b];
+                const double inv_r2e = 1.0 / (r2 + eta2);
+                const double mu = h * vr * inv_r2e;   // [SPH-3]'s mu_ab, the same from b
+                const double xh = hyd * dz;
+                big = big || std::fabs(xh) > 0.05;
+                const double kd = dif * (-r2 * fk) * inv_r2e;   // [SPH-5]'s pair factor, symmetric
+                ar += mb * vr * fk + kd * (rhob - rhoa - hydrostatic_series(xh, rho0)) * (mb * irs[b]);
+                const double vmab = r2 < s2 ? std::fabs(mu) : 0.0;
+                vm = std::max(vm, vmab);
+                const double rmin = std::min(xa, xs[b]);
+                const double avc_ab = -2.0 * c0 * std::max(alpha_v, axa * std::max(0.0, 1.0 - rmin * inv_2h));
+                const double pib = vr < 0.0 ? avc_ab * mu / (rhoa + rhob) : 0.0;
+                const double area = (pa + prs[b]) * inv_rhoa * irs[b];
+                const double sca = -mb * (w_ring * (pa_r2 + (sx * xs[b]) * inv_xa * pr2s[b]) + w_area * area + pib) * fk;
+                ax += sca * dx; ay += sca * dy; az += sca * dz;
+                qa -= axf * mb * dx * dx * fk;
+                qz -= axf * mb * dx * dz * fk;
+                if (b == a) continue;   // a's own image: a's end only
+                const double scb = -ma * (w_ring * (pr2s[b] + (sx * xa) * ixs[b] * pa_r2) + w_area * area + pib) * fk;
+                double* cb = hs + HALF_SUMS * b;
+                cb[0] += ma * vr * fk + kd * (rhoa - rhob - hydrostatic_series(-xh, rho0)) * (ma * inv_rhoa);
+                cb[1] -= scb * sx * dx; cb[2] -= scb * sy * dy; cb[3] -= scb * dz;
+                cb[4] -= axf * ma * dx * dx * fk;
+                cb[5] -= axf * ma * sx * dx * dz * fk;
+                cb[6] = std::max(cb[6], vmab);
+            }
+            if (big) {
+                // |x| > 0.05: the exact rho^H_ab in place of the series, at both ends (as interact's gather form)
+                for (std::size_t k = 0; k < nfl; ++k) {
+                    std::int64_t b;
+                    double dx, dy, dz, r2, sx, sy;
+                    pair_geometry(xa, ya, za, fe[k], wrap, b, dx, dy, dz, r2, sx, sy);
+                    const double xh = hyd * (za - zs[b]);
+                    if (!(std::fabs(xh) > 0.05) || !(r2 < s2)) continue;
+                    const double t = std::max(0.0, 1.0 - 0.5 * std::sqrt(r2) * inv_h), fk = fk_c * t * t * t;
+                    const double kd = dif * (-r2 * fk) / (r2 + eta2);
+                    ar += kd * (hydrostatic_series(xh, rho0) - hydrostatic_density_difference(za, zs[b], rho0, p.gravity, b_eos_))
+                          * (pms[b] * irs[b]);
+                    if (b != a)
+                        hs[HALF_SUMS * b] += kd * (hydrostatic_series(-xh, rho0)
+                                                   - hydrostatic_density_difference(zs[b], za, rho0, p.gravity, b_eos_))
+                                             * (ma * inv_rhoa);
+                }
+            }
+            double* ca = hs + HALF_SUMS * a;
+            ca[0] += ar; ca[1] += ax; ca[2] += ay; ca[3] += az; ca[4] += qa; ca[5] += qz;
+            ca[6] = std::max(ca[6], vm);
+        }
+    }
+
+
     // The interaction pass: per particle a (gather form, no races), the momentum [SPH-2]
     // with viscosity [SPH-3] for fluid, and continuity [SPH-4] (m_b form:
     // drho_a/dt = sum_b m_b v_ab . grad_a W_ab) with diffusion [SPH-5] for all.
@@ -762,12 +893,14 @@ private:
     void interact(bool record_bodies, bool reuse = false) {
         const std::int64_t n = static_cast<std::int64_t>(size());
         // per particle once, so the pair loops multiply instead of divide: P, 1/rho, P/rho^2
-        inv_rho_.resize(n); press_r2_.resize(n);
+        inv_rho_.resize(n); press_r2_.resize(n); inv_x_.resize(n);
+        const bool axi_mode = p.axisymmetric;
 #pragma omp parallel for schedule(static)
         for (std::int64_t a = 0; a < n; ++a) {
             press_[a] = pressure(rho[a], p.rho0, b_eos_);
             inv_rho_[a] = 1.0 / rho[a];
             press_r2_[a] = press_[a] * inv_rho_[a] * inv_rho_[a];
+            inv_x_[a] = axi_mode ? 1.0 / x[a] : 0.0;
         }
         const double h = p.h, c0 = p.c0, eta2 = eta2_;
         const double dcoef = 2.0 * p.delta * h * c0;
@@ -788,17 +921,23 @@ private:
         const double hyd_c = p.rho0 * p.gravity / b_eos_, rho0 = p.rho0;
         // the lists gathered here (pairs within 2h + skin) are kept for the following stages
         // (step()): about 8 bytes a pair, 0.3 kB a particle in 2D and 1.5 kB in 3D
-        const bool store = !reuse && p.reuse_lists;
+        // Params::half_pairs: the fluid-fluid pairs once each, in a pass of their own before the
+        // per-particle one (which then reads the lists that pass stored, and the pairs' sums)
+        const bool half = p.half_pairs && !(axi && (p.axi_momentum == 1 || p.axi_momentum == 2));
+        const bool store = !reuse && (p.reuse_lists || half);
         if (reuse && !lists_.valid) throw std::logic_error("interact: no stored neighbour lists to reuse");
         const double cut = 2.0 * h + list_skin(), s2 = kernel.support2;
         const double margin = stale_margin_;
         if (store) lists_.reset(n, nthreads);
+        const std::size_t nn = static_cast<std::size_t>(n);
+        if (half) half_sums_.resize(static_cast<std::size_t>(nthreads) * HALF_SUMS * nn);
 #pragma omp parallel
         {
             const int tid = omp_get_thread_num();
             double* mybf = bf.data() + static_cast<std::size_t>(tid) * nb * 6;
             PairList& fl = fluid_pairs_[tid];
             PairList& bl = bound_pairs_[tid];
+            if (half) half_pass(reuse, store, cut, margin, tid, fl, bl);   // ends at a barrier
 #pragma omp for schedule(dynamic, 64)
             for (std::int64_t a = 0; a < n; ++a) {
                 const bool fluid_a = kind[a] == FLUID;
@@ -811,7 +950,7 @@ private:
                 const std::int64_t* fe;
                 const std::int64_t* be;
                 std::size_t nfl, nbl;
-                if (reuse) {
+                if (reuse || half) {
                     fe = lists_.fluid(a); nfl = static_cast<std::size_t>(lists_.nf[a]);
                     be = lists_.boundary(a); nbl = static_cast<std::size_t>(lists_.nb[a]);
                 } else {
@@ -904,7 +1043,14 @@ private:
                     return c;
                 };
                 double vm = 0.0, big = 0.0;
-                if (!wrap) {
+                if (half) {
+                    // the half-list pass's sums of a's fluid pairs, over the threads
+                    for (int t = 0; t < nthreads; ++t) {
+                        const double* hs = half_sums_.data() + static_cast<std::size_t>(t) * HALF_SUMS * nn;
+                        const double* c = hs + HALF_SUMS * a;
+                        ar += c[0]; ax += c[1]; ay += c[2]; az += c[3]; qa += c[4]; qz += c[5]; vm = std::max(vm, c[6]);
+                    }
+                } else if (!wrap) {
 #pragma omp simd reduction(+ : ar, ax, ay, az, qa, qz, big) reduction(max : vm)
                     for (std::size_t k = 0; k < nfl; ++k) {
                         const FluidPair c = fluid_pair(fe[k], std::false_type{});
@@ -1006,6 +1152,7 @@ private:
                 visc_[a] = vmax;
             }
         }
+        if (half && !p.reuse_lists) lists_.valid = false;   // stored for this pass only
         body_f_.assign(static_cast<std::size_t>(nb) * 6, 0.0);
         for (int t = 0; t < nthreads; ++t)
             for (int k = 0; k < nb * 6; ++k) body_f_[k] += bf[static_cast<std::size_t>(t) * nb * 6 + k];
