@@ -100,8 +100,8 @@ struct Params {
     // Off (the default): every pair twice, once from each end, in the SIMD gather loop. Only the
     // order of the sums differs; the near-axis blend and area forms of [AX-2] (axi_momentum 1,
     // 2) always gather. Measured on cylinder2's axisymmetric forced heave (D/dp 30 and 50, this
-    // 2-core machine, beside another job): 1.04-1.39x faster on one thread, 0.9-1.2x on two, so
-    // not yet the default (issue 6 note, session 23)
+    // 2-core machine): 1.04-1.39x faster on one thread, 0.9-1.2x on two, within the spread of
+    // repeated timings, so not yet the default (README, Speed; issue 6 note, session 23)
     bool half_pairs = false;
 };
 
