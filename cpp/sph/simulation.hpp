@@ -737,6 +737,24 @@ private:
         });
     }
 
+    // The near-axis viscosity floor of a pair (Params::axis_alpha, see interact()):
+    // alpha_ab = max(alpha, axa (1 - r_min / 2h)), axa 0 outside the axisymmetric mode.
+    static double pair_alpha(double alpha, double axa, double inv_2h, double rmin) {
+        return std::max(alpha, axa * std::max(0.0, 1.0 - rmin * inv_2h));
+    }
+    // [SPH-5], Fourtakas: what the series of rho^H_ab in x = hyd (z_a - z_b) misses where
+    // |x| > 0.05, as the pair factor dif (series - exact) (-r2 F) / (r2 + eta2) of a's density
+    // rate (times m_b / rho_b); 0 for the pairs the series serves and for list-skin pairs.
+    double exact_hydrostatic_fix(double za, double zb, double r2, double hyd, double dif, double inv_h,
+                                 double fk_c) const {
+        const double xh = hyd * (za - zb);
+        if (!(std::fabs(xh) > 0.05) || !(r2 < kernel.support2)) return 0.0;
+        const double t = std::max(0.0, 1.0 - 0.5 * std::sqrt(r2) * inv_h), fk = fk_c * t * t * t;
+        const double series = hydrostatic_series(xh, p.rho0);
+        const double exact = hydrostatic_density_difference(za, zb, p.rho0, p.gravity, b_eos_);
+        return dif * (series - exact) * (-r2 * fk) / (r2 + eta2_);
+    }
+
     // Params::half_pairs, interact's first pass (called by every thread of its parallel region;
     // ends at the barrier of its loop): each fluid-fluid pair once, from the end with the lower
     // index (a's own mirror images from a), its terms for both ends from the one evaluation.
@@ -815,7 +833,7 @@ private:
                 const double vmab = r2 < s2 ? std::fabs(mu) : 0.0;
                 vm = std::max(vm, vmab);
                 const double rmin = std::min(xa, xs[b]);
-                const double avc_ab = -2.0 * c0 * std::max(alpha_v, axa * std::max(0.0, 1.0 - rmin * inv_2h));
+                const double avc_ab = -2.0 * c0 * pair_alpha(alpha_v, axa, inv_2h, rmin);
                 const double pib = vr < 0.0 ? avc_ab * mu / (rhoa + rhob) : 0.0;
                 const double area = (pa + prs[b]) * inv_rhoa * irs[b];
                 const double sca = -mb * (w_ring * (pa_r2 + (sx * xs[b]) * inv_xa * pr2s[b]) + w_area * area + pib) * fk;
@@ -837,16 +855,8 @@ private:
                     std::int64_t b;
                     double dx, dy, dz, r2, sx, sy;
                     pair_geometry(xa, ya, za, fe[k], wrap, b, dx, dy, dz, r2, sx, sy);
-                    const double xh = hyd * (za - zs[b]);
-                    if (!(std::fabs(xh) > 0.05) || !(r2 < s2)) continue;
-                    const double t = std::max(0.0, 1.0 - 0.5 * std::sqrt(r2) * inv_h), fk = fk_c * t * t * t;
-                    const double kd = dif * (-r2 * fk) / (r2 + eta2);
-                    ar += kd * (hydrostatic_series(xh, rho0) - hydrostatic_density_difference(za, zs[b], rho0, p.gravity, b_eos_))
-                          * (pms[b] * irs[b]);
-                    if (b != a)
-                        hs[HALF_SUMS * b] += kd * (hydrostatic_series(-xh, rho0)
-                                                   - hydrostatic_density_difference(zs[b], za, rho0, p.gravity, b_eos_))
-                                             * (ma * inv_rhoa);
+                    ar += exact_hydrostatic_fix(za, zs[b], r2, hyd, dif, inv_h, fk_c) * (pms[b] * irs[b]);
+                    if (b != a) hs[HALF_SUMS * b] += exact_hydrostatic_fix(zs[b], za, r2, hyd, dif, inv_h, fk_c) * (ma * inv_rhoa);
                 }
             }
             double* ca = hs + HALF_SUMS * a;
@@ -1009,7 +1019,7 @@ private:
                 // and it returns alpha.
                 const double axa = axi ? p.axis_alpha : 0.0, inv_2h = 0.5 * inv_h;
                 auto pair_alpha = [alpha_v, axa, inv_2h](double rmin) {
-                    return std::max(alpha_v, axa * std::max(0.0, 1.0 - rmin * inv_2h));
+                    return Simulation::pair_alpha(alpha_v, axa, inv_2h, rmin);
                 };
                 // the pressure term's forms as weights (a select on a loop-invariant flag stops
                 // the vectorizer): the area form in 2D and 3D, the ring form in the axisymmetric
@@ -1072,12 +1082,7 @@ private:
                         std::int64_t b;
                         double dx, dy, dz, r2, sx, sy;
                         pair_geometry(xa, ya, za, fe[k], wrap, b, dx, dy, dz, r2, sx, sy);
-                        const double xh = hyd * (za - z[b]);
-                        if (!(std::fabs(xh) > 0.05) || !(r2 < s2)) continue;
-                        const double t = std::max(0.0, 1.0 - 0.5 * std::sqrt(r2) * inv_h), fk = fk_c * t * t * t;
-                        const double series = hydrostatic_series(xh, rho0);
-                        const double exact = hydrostatic_density_difference(za, z[b], rho0, p.gravity, b_eos_);
-                        ar += dif * (series - exact) * (-r2 * fk) / (r2 + eta2) * (pm_[b] * inv_rho_[b]);
+                        ar += exact_hydrostatic_fix(za, z[b], r2, hyd, dif, inv_h, fk_c) * (pm_[b] * inv_rho_[b]);
                     }
                 }
                 // boundary neighbours of fluid a: continuity, and the area form of [SPH-2] with [SPH-3]
