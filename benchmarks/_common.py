@@ -18,12 +18,24 @@ def machine():
             "date": time.strftime("%Y-%m-%d %H:%M")}
 
 
+class CorruptJson(Exception):
+    """A benchmark's JSON exists but does not parse."""
+
+
 def read(name):
-    """The JSON a benchmark wrote earlier (HERE / name.json), or {} when there is none."""
+    """The JSON a benchmark wrote earlier (HERE / name.json), or {} when there is none. A file
+    that exists but does not parse raises CorruptJson: treating it as empty would let `update`
+    write back only the new rows and lose every earlier one (the writes are atomic, so a corrupt
+    file means someone edited it; mend or remove it by hand)."""
+    path = HERE / f"{name}.json"
     try:
-        return json.loads((HERE / f"{name}.json").read_text())
-    except (OSError, ValueError):
+        text = path.read_text()
+    except FileNotFoundError:
         return {}
+    try:
+        return json.loads(text)
+    except ValueError as e:
+        raise CorruptJson(f"{path}: not valid JSON ({e}); mend or remove it, the benchmark will not overwrite it") from None
 
 
 def merge_rows(old, new, key):

@@ -49,3 +49,16 @@ def test_update_replaces_a_rerun_row_and_keeps_the_others(tmp_path, monkeypatch)
     doc = _common.update("t", lambda old: {"runs": _common.merge_rows(old["runs"], [{"i": 2, "v": "c"}], key)})
     assert doc["runs"] == [{"i": 1, "v": "a"}, {"i": 2, "v": "c"}]
     assert _common.read("t")["runs"] == doc["runs"] and "machine" in _common.read("t")
+
+
+def test_a_corrupt_json_is_refused_not_overwritten(tmp_path, monkeypatch):
+    # A table that exists but does not parse must stop the writer: read() used to return {} for
+    # it, so update() wrote back only the new rows and every earlier row was gone. The file must
+    # be left as it was.
+    monkeypatch.setattr(_common, "HERE", tmp_path)
+    bad = '{"runs": [{"i": 1}'
+    (tmp_path / "t.json").write_text(bad)
+    with pytest.raises(_common.CorruptJson, match="t.json"):
+        _common.update("t", lambda old: {"runs": _common.merge_rows(old.get("runs", []), [{"i": 2}], lambda r: r["i"])})
+    assert (tmp_path / "t.json").read_text() == bad
+    assert _common.read("missing") == {}
