@@ -490,7 +490,7 @@ _HALF_CONFIGS = {
 
 @pytest.mark.parametrize("config", list(_HALF_CONFIGS))
 def test_half_pairs_give_the_rates_of_the_gather_form(config):
-    # Each fluid-fluid pair evaluated once for both ends (Params::half_pairs, experimental): b's
+    # Each fluid-fluid pair evaluated once for both ends (Params::half_pairs, the default): b's
     # end of [SPH-2]..[SPH-5] (and of [AX-1], [AX-2]: the ring weight r_a / r_b, the hoop vector,
     # the Fourtakas difference at -x) comes from the same evaluation as a's, and for a mirror
     # image b sees a's image with the mirrored components kept. Against every pair from each end

@@ -97,12 +97,12 @@ struct Params {
     double list_skin_max = 0.3;
     // fluid-fluid pairs once each (half lists, b > a, and a particle's own mirror image): the
     // pair's terms for both ends from one evaluation, b's end into per-thread sums (interact).
-    // Off (the default): every pair twice, once from each end, in the SIMD gather loop. Only the
-    // order of the sums differs; the near-axis blend and area forms of [AX-2] (axi_momentum 1,
-    // 2) always gather. Measured on cylinder2's axisymmetric forced heave (D/dp 30 and 50, this
-    // 2-core machine): 1.04-1.39x faster on one thread, 0.9-1.2x on two, within the spread of
-    // repeated timings, so not yet the default (README, Speed; issue 6 note, session 23)
-    bool half_pairs = false;
+    // Off: every pair twice, once from each end, in the SIMD gather loop. Only the order of the
+    // sums differs; the near-axis blend and area forms of [AX-2] (axi_momentum 1, 2) always
+    // gather. On (the default): cylinder2's forced heave (axisymmetric D/dp 30 and 50, 2D D/dp 30,
+    // 3D D/dp 8) ran 1.04-1.31x as fast by the median of alternate ten-step blocks and
+    // 1.20-1.30x by the fastest, on one thread and on two (benchmarks/bench_half_pairs.py)
+    bool half_pairs = true;
 };
 
 // Prescribed rigid-body motion: displacement and velocity tabulated in time (linear interpolation).
@@ -737,6 +737,29 @@ private:
         });
     }
 
+    // interact's per-call constants, one set for its per-particle pass and for half_pass:
+    // [SPH-5]'s pair factor 2 delta h c0 (dif, 0 without diffusion), the Fourtakas hydrostatic
+    // factor rho0 g / B (hyd, 0 for the other diffusion forms), the kernel factor F(r) of [SPH-1]
+    // as fk_c (1 - q/2)^3, fk_c = -5 alpha_D / h^2, and the near-axis viscosity floor's axa
+    // (0 off the axisymmetric mode, where pair_alpha returns alpha itself).
+    struct PairConsts {
+        double h, c0, eta2, s2, inv_h, inv_2h, fk_c, alpha_v, axa, rho0, dif, hyd, axf;
+        bool axi, mdbc, wrap;
+    };
+    PairConsts pair_consts() const {
+        PairConsts k;
+        k.h = p.h; k.c0 = p.c0; k.eta2 = eta2_; k.s2 = kernel.support2;
+        k.inv_h = 1.0 / p.h; k.inv_2h = 0.5 * k.inv_h; k.fk_c = -5.0 * kernel.alpha / (p.h * p.h);
+        k.axi = p.axisymmetric; k.mdbc = p.boundary == 1;
+        k.wrap = grid.periodic[0] || grid.periodic[1] || grid.periodic[2];
+        k.alpha_v = p.alpha; k.axa = k.axi ? p.axis_alpha : 0.0; k.rho0 = p.rho0; k.axf = k.axi ? 1.0 : 0.0;
+        const bool fourtakas = p.diffusion == static_cast<int>(Diffusion::FOURTAKAS);
+        const bool diffuse = p.diffusion != static_cast<int>(Diffusion::NONE) && p.delta > 0;
+        k.dif = diffuse ? 2.0 * p.delta * p.h * p.c0 : 0.0;
+        k.hyd = fourtakas ? p.rho0 * p.gravity / b_eos_ : 0.0;
+        return k;
+    }
+
     // The near-axis viscosity floor of a pair (Params::axis_alpha, see interact()):
     // alpha_ab = max(alpha, axa (1 - r_min / 2h)), axa 0 outside the axisymmetric mode.
     static double pair_alpha(double alpha, double axa, double inv_2h, double rmin) {
@@ -764,21 +787,16 @@ private:
     // (the image's velocity signs cancel); in [AX-2] b's ring weight is r_a' / r_b, r_a' = sx x_a
     // signed for an image; the Fourtakas difference is taken at -x. Without stored lists to reuse
     // it gathers them, keeps fluid a's fluid pairs with b > a (or a's own images), and stores them.
-    void half_pass(bool reuse, bool store, double cut, double margin, int tid, PairList& fl, PairList& bl) {
+    void half_pass(const PairConsts& pc, bool reuse, bool store, double cut, double margin, int tid, PairList& fl,
+                   PairList& bl) {
         const std::int64_t n = static_cast<std::int64_t>(size());
         const std::size_t nn = static_cast<std::size_t>(n);
         double* hs = half_sums_.data() + static_cast<std::size_t>(tid) * HALF_SUMS * nn;
         std::fill(hs, hs + HALF_SUMS * nn, 0.0);   // this thread's block: no other thread writes it
-        const double h = p.h, c0 = p.c0, eta2 = eta2_, s2 = kernel.support2;
-        const bool axi = p.axisymmetric, mdbc = p.boundary == 1;
-        const bool fourtakas = p.diffusion == static_cast<int>(Diffusion::FOURTAKAS);
-        const bool diffuse = p.diffusion != static_cast<int>(Diffusion::NONE) && p.delta > 0;
-        const double dif = diffuse ? 2.0 * p.delta * h * c0 : 0.0;
-        const double hyd = fourtakas ? p.rho0 * p.gravity / b_eos_ : 0.0, rho0 = p.rho0;
-        const double axf = axi ? 1.0 : 0.0, w_ring = axi ? 1.0 : 0.0, w_area = axi ? 0.0 : 1.0;
-        const bool wrap = grid.periodic[0] || grid.periodic[1] || grid.periodic[2];
-        const double inv_h = 1.0 / h, fk_c = -5.0 * kernel.alpha / (h * h);
-        const double alpha_v = p.alpha, axa = axi ? p.axis_alpha : 0.0, inv_2h = 0.5 * inv_h;
+        const double h = pc.h, c0 = pc.c0, eta2 = pc.eta2, s2 = pc.s2, dif = pc.dif, hyd = pc.hyd, rho0 = pc.rho0;
+        const bool mdbc = pc.mdbc, wrap = pc.wrap;
+        const double axf = pc.axf, w_ring = pc.axi ? 1.0 : 0.0, w_area = pc.axi ? 0.0 : 1.0;
+        const double inv_h = pc.inv_h, fk_c = pc.fk_c, alpha_v = pc.alpha_v, axa = pc.axa, inv_2h = pc.inv_2h;
         const double* xs = x.data();
         const double* zs = z.data();
         const double* rhos = rho.data();
@@ -912,23 +930,21 @@ private:
             press_r2_[a] = press_[a] * inv_rho_[a] * inv_rho_[a];
             inv_x_[a] = axi_mode ? 1.0 / x[a] : 0.0;
         }
-        const double h = p.h, c0 = p.c0, eta2 = eta2_;
-        const double dcoef = 2.0 * p.delta * h * c0;
-        const bool fourtakas = p.diffusion == static_cast<int>(Diffusion::FOURTAKAS);
-        const bool diffuse = p.diffusion != static_cast<int>(Diffusion::NONE) && p.delta > 0;
-        const bool axi = p.axisymmetric, mdbc = p.boundary == 1;
+        const PairConsts pc = pair_consts();
+        const double h = pc.h, c0 = pc.c0, eta2 = pc.eta2;
+        const bool axi = pc.axi, mdbc = pc.mdbc;
         const bool normal_walls = mdbc && p.wall_force == 1;
-        const bool wrap = grid.periodic[0] || grid.periodic[1] || grid.periodic[2];
+        const bool wrap = pc.wrap;
         const int nb = static_cast<int>(bodies.size());
         const int nthreads = omp_get_max_threads();
         std::vector<double> bf(static_cast<std::size_t>(nthreads) * nb * 6, 0.0);
         if (static_cast<int>(fluid_pairs_.size()) < nthreads) { fluid_pairs_.resize(nthreads); bound_pairs_.resize(nthreads); }
         // kernel factor F(r) of [SPH-1] inline: -5 alpha_D (1 - q/2)^3 / h^2
-        const double inv_h = 1.0 / h, fk_c = -5.0 * kernel.alpha / (h * h);
-        const double alpha_v = p.alpha;
+        const double inv_h = pc.inv_h, fk_c = pc.fk_c;
+        const double alpha_v = pc.alpha_v;
         // Fourtakas hydrostatic density difference of [SPH-5] as x = (rho0 g / B) (z_a - z_b): see
         // hydrostatic_density_difference, whose series and fallback this repeats without the division
-        const double hyd_c = p.rho0 * p.gravity / b_eos_, rho0 = p.rho0;
+        const double rho0 = pc.rho0;
         // the lists gathered here (pairs within 2h + skin) are kept for the following stages
         // (step()): about 8 bytes a pair, 0.3 kB a particle in 2D and 1.5 kB in 3D
         // Params::half_pairs: the fluid-fluid pairs once each, in a pass of their own before the
@@ -936,7 +952,7 @@ private:
         const bool half = p.half_pairs && !(axi && (p.axi_momentum == 1 || p.axi_momentum == 2));
         const bool store = !reuse && (p.reuse_lists || half);
         if (reuse && !lists_.valid) throw std::logic_error("interact: no stored neighbour lists to reuse");
-        const double cut = 2.0 * h + list_skin(), s2 = kernel.support2;
+        const double cut = 2.0 * h + list_skin(), s2 = pc.s2;
         const double margin = stale_margin_;
         if (store) lists_.reset(n, nthreads);
         const std::size_t nn = static_cast<std::size_t>(n);
@@ -947,7 +963,7 @@ private:
             double* mybf = bf.data() + static_cast<std::size_t>(tid) * nb * 6;
             PairList& fl = fluid_pairs_[tid];
             PairList& bl = bound_pairs_[tid];
-            if (half) half_pass(reuse, store, cut, margin, tid, fl, bl);   // ends at a barrier
+            if (half) half_pass(pc, reuse, store, cut, margin, tid, fl, bl);   // ends at a barrier
 #pragma omp for schedule(dynamic, 64)
             for (std::int64_t a = 0; a < n; ++a) {
                 const bool fluid_a = kind[a] == FLUID;
@@ -990,7 +1006,7 @@ private:
                 // [SPH-5], [SPH-2] with [SPH-3] (axisymmetric: the ring form of [AX-2], r_b signed for
                 // mirror images). Without branches on the pair: the Fourtakas term takes its series
                 // here, and the rare pairs outside the series' range are put right below.
-                const double dif = diffuse ? dcoef : 0.0, hyd = fourtakas ? hyd_c : 0.0, axf = axi ? 1.0 : 0.0;
+                const double dif = pc.dif, hyd = pc.hyd, axf = pc.axf;
                 // Params::axi_momentum: the area form's weight beta (1 near the axis or everywhere)
                 const bool blend = axi && ((p.axi_momentum == 1 && xa < 2.0 * h) || p.axi_momentum == 2);
                 const bool corr = axi && p.axi_momentum == 0;
@@ -1017,7 +1033,7 @@ private:
                 // through. At or below alpha it changes nothing (the max returns alpha itself).
                 // Both pair loops below take alpha_ab from pair_alpha(r_min); in 2D and 3D axa is 0
                 // and it returns alpha.
-                const double axa = axi ? p.axis_alpha : 0.0, inv_2h = 0.5 * inv_h;
+                const double axa = pc.axa, inv_2h = pc.inv_2h;
                 auto pair_alpha = [alpha_v, axa, inv_2h](double rmin) {
                     return Simulation::pair_alpha(alpha_v, axa, inv_2h, rmin);
                 };
