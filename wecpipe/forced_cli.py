@@ -263,8 +263,8 @@ def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33
         if fs.axisymmetric:
             _echo("  warning: the axisymmetric mode is experimental (README, 'Axisymmetric mode'): checked on the "
                   "inviscid hemisphere (A33, B33 within 2 % of Capytaine at D/dp = 50) and on cylinder2, whose Cd "
-                  "converged at order about 2 in the earlier, smaller tank, with D/dp = 50 about 9 % above the "
-                  "limit (the default tank gives 0.02 less at D/dp = 40, 0.04 at 30, 0.11 at 25; cylinder1's, at KC 0.57, "
+                  "converged at order about 2 to 1.20 +- 0.05, with D/dp = 50 about 7 % above the limit "
+                  "(the default tank's differs from the earlier tank's by 0.01 at D/dp = 50, 0.02 at 40, 0.04 at 30; cylinder1's, at KC 0.57, "
                   "moved by a third with the tank: not yet converged; README, 'Tank size'); particle areas drift "
                   "without --remesh; --d-over-dp-sweep estimates the discretisation error of your body's Cd", as_json)
         back = forced.return_times(fs, case.body.radius)
