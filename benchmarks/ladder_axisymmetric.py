@@ -164,8 +164,10 @@ def default_rows(rows, name):
 def convergence(rows):
     """Richardson extrapolation and GCI of Cd over the three finest default runs of each case
     (wecpipe.convergence), with the finest run's per-period spread beside it; None for a case
-    with fewer than three. The recommended Cd is the finest run's, its uncertainty the GCI band
-    (or half the range where no order is measured) and the per-period spread added in quadrature."""
+    with fewer than three. `finest` is the finest run's Cd, `uncertainty` the GCI band (or half
+    the range where no order is measured) and the per-period spread added in quadrature: what a
+    run at that resolution gives, and how far from the limit it may be. The Cd wecpipe
+    recommends weighs these rows with the other tank's ladder (README, 'Axisymmetric mode')."""
     from wecpipe.convergence import richardson
     out = {}
     for name in REFERENCE:
@@ -179,7 +181,7 @@ def convergence(rows):
         out[name] = {"d_over_dp": [fine["d_over_dp"] * est.spacings[0] / h for h in est.spacings],
                      "drag_coefficient": list(est.values), "monotonic": est.monotonic, "order": est.order,
                      "extrapolated": est.extrapolated, "gci": est.gci, "band": est.band,
-                     "finest_spread": spread, "recommended": est.values[0],
+                     "finest_spread": spread, "finest": est.values[0],
                      "uncertainty": math.hypot(est.band, spread)}
     return out
 
@@ -260,7 +262,7 @@ def main():
         how = (f"order {e['order']:.2f}, dp -> 0: {e['extrapolated']:.3g}, GCI {100 * e['gci']:.1f} %"
                if e["order"] is not None else ("oscillatory" if not e["monotonic"] else "not converging")
                + ": no order, half the range")
-        print(f"{c}: Cd = {cds} at D/dp = {d} ({how}); recommended Cd = {e['recommended']:.3g} +- "
+        print(f"{c}: Cd = {cds} at D/dp = {d} ({how}); finest run Cd = {e['finest']:.3g} +- "
               f"{e['uncertainty']:.2g} (discretisation {e['band']:.2g}, per-period spread {e['finest_spread']:.2g}; "
               f"paper SPH {REFERENCE[c]['sph']}, experiment/reference {REFERENCE[c]['experiment']})")
     for c, e in costs(rows).items():
