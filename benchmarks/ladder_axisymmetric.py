@@ -4,7 +4,8 @@ cost of D/dp = 50 and 100 extrapolated from the measured scaling.
 
 Each run is the viscous test of `wecpipe forced-heave CASE --axisymmetric` (alpha = 0.01, B33
 from BEM, the case's amplitude and period) for `--periods` periods, the last periods - 1
-analysed. Points already in the JSON are kept (the study resumes); the JSON is rewritten
+analysed (a run through the CLI, see below, analyses at most the case's analysis_periods, 3:
+periods 4 to 6 of a six-period run; rows carry analysis_periods). Points already in the JSON are kept (the study resumes); the JSON is rewritten
 atomically after every point.
 
 Each row records the form of [AX-2] it ran with (`axi_momentum`; rows written before the
@@ -92,13 +93,15 @@ def from_cli(name, case, d_over_dp, periods, body_refine, out):
 
 
 def one(name, d_over_dp, periods, alpha=None, form="ring", coefsound=None, body_refine=None, cli_out=None):
-    """One axisymmetric forced-heave run of case `name`, the last periods - 1 analysed: alpha
-    (default: the case's) > 0 takes B33 from BEM for Cd; alpha = 0 is the inviscid run, whose
-    A33 and B33 are compared with BEM. With cli_out, a run of the case's own alpha, form and
-    sound speed goes through the CLI (from_cli: resumable); the others through the API."""
+    """One axisymmetric forced-heave run of case `name`: alpha (default: the case's) > 0 takes
+    B33 from BEM for Cd; alpha = 0 is the inviscid run, whose A33 and B33 are compared with BEM.
+    With cli_out, a run of the case's own alpha, form and sound speed goes through the CLI
+    (from_cli: resumable, which the hours-long six-period runs of cylinder1 need), which analyses
+    the last min(periods - 1, analysis_periods) periods (3 of 6: after the start-up); the others
+    go through the API and analyse the last periods - 1. Rows carry analysis_periods."""
     case = load_case(ROOT / "cases" / f"{name}.toml")
     if (cli_out is not None and alpha is None and form == case.forced_heave.axi_momentum
-            and coefsound in (None, case.forced_heave.coefsound) and periods - 1 <= case.forced_heave.analysis_periods):
+            and coefsound in (None, case.forced_heave.coefsound)):
         return from_cli(name, case, d_over_dp, periods, body_refine or case.forced_heave.body_refine, cli_out)
     fh = dataclasses.replace(case.forced_heave, axi_momentum=form)
     if coefsound is not None:
@@ -116,7 +119,8 @@ def one(name, d_over_dp, periods, alpha=None, form="ring", coefsound=None, body_
            "tank_wavelengths": fh.tank_wavelengths, "damping_wavelengths": fh.damping_wavelengths,
            "alpha": alpha,
            "particles": fs.counts["total"],
-           "fluid_particles": fs.counts["fluid"], "periods": periods, "amplitude": fs.amplitude,
+           "fluid_particles": fs.counts["fluid"], "periods": periods, "analysis_periods": periods - 1,
+           "amplitude": fs.amplitude,
            "period": case.forced_heave.period, "kc": fs.kc, "a33_bem": float(a33[0]), "b33_bem": float(b33[0])}
     t0 = time.perf_counter()
     try:
