@@ -494,3 +494,41 @@ def test_resolution_sweep_reports_richardson_extrapolation(tmp_path):
     assert "Richardson over D/dp 14, 12, 10: A33" in r.stderr
     assert "richardson" in json.loads((out / "section2d_fh_convergence.json").read_text())
     assert (out / "section2d_fh_convergence.png").exists()
+
+
+def test_dissipation_coefsound_keeps_the_h_c0_terms_at_a_lower_sound_speed(tmp_path, monkeypatch):
+    # forced_heave.dissipation_coefsound = 15 with coefsound = 10: alpha, delta and the
+    # near-axis floor are scaled by 15/10, so alpha c0 and delta c0 are those of coefsound 15
+    # while dt ~ h / c0 grows by 1.5 (benchmarks/axi_same_dissipation.py: cylinder2's Cd at
+    # D/dp 30 stays within 0.01). The products are exact up to round-off (1e-12). Left out (0)
+    # the settings are bitwise those of before the field existed, and so is the case hash, so
+    # stored runs and checkpoints keep their keys.
+    from wecpipe import forced_cli
+    text = SECTION.format(period=0.8, periods=2, analysis=1, tank=0.75, damp=0.35)
+    plain, scaled = parse_case(text, "s.toml"), parse_case(text + "dissipation_coefsound = 15\n", "s.toml")
+    g, d = 9.81, 0.3
+    fp, fs = forced.setup(plain, dim=2), forced.setup(scaled, dim=2)
+    assert (fp.settings.alpha, fp.settings.delta) == (0.01, 0.1)
+    assert plain.hash == parse_case(text + "dissipation_coefsound = 0\n", "s.toml").hash != scaled.hash
+    np.testing.assert_allclose(fs.settings.c0, 10 * math.sqrt(g * d), rtol=1e-12)
+    np.testing.assert_allclose(fs.settings.alpha * fs.settings.c0, 0.01 * 15 * math.sqrt(g * d), rtol=1e-12)
+    np.testing.assert_allclose(fs.settings.delta * fs.settings.c0, 0.1 * 15 * math.sqrt(g * d), rtol=1e-12)
+    fa = forced.setup(scaled, dim="axi")
+    np.testing.assert_allclose(fa.settings.axis_alpha, 0.015, rtol=1e-12)
+    # the command's viscous run (which sets alpha itself, for --alpha) runs with the scaled one
+    seen = []
+
+    def stop(fs_run, periods, **kw):
+        seen.append(fs_run.settings)
+        raise KeyboardInterrupt
+    monkeypatch.setattr(forced_cli.forced, "run", stop)
+    path = tmp_path / "s.toml"
+    path.write_text(text + "dissipation_coefsound = 15\n")
+    r = CliRunner().invoke(cli, ["forced-heave", str(path), "--dim", "2", "--out", str(tmp_path / "o")])
+    assert seen and r.exit_code != 0
+    np.testing.assert_allclose((seen[0].alpha, seen[0].delta), (0.015, 0.15), rtol=1e-12)
+    # a value below the sound speeds allowed is refused with the field named
+    path.write_text(text + "dissipation_coefsound = 3\n")
+    r = CliRunner().invoke(cli, ["forced-heave", str(path), "--dim", "2", "--out", str(tmp_path / "never")])
+    assert r.exit_code == 2 and "forced_heave.dissipation_coefsound = 3" in r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1 and not (tmp_path / "never").exists()

@@ -116,7 +116,8 @@ _ADDED_FIELDS = {("forced_heave", "wall_force"): "pair", ("forced_heave", "body_
                  ("forced_heave", "axi_remesh"): False,
                  # the near-axis viscosity floor changes no run whose alpha is at least it (every
                  # viscous run at the default); forced_cli._run_key marks the runs it does change
-                 ("forced_heave", "axi_axis_alpha"): 0.01}   # see Case.hash
+                 ("forced_heave", "axi_axis_alpha"): 0.01,
+                 ("forced_heave", "dissipation_coefsound"): 0.0}   # see Case.hash
 
 
 @dataclass(frozen=True)
@@ -141,7 +142,11 @@ class ForcedHeave:
     axi_axis_alpha (the axisymmetric mode's artificial viscosity floor near the axis: a pair whose
     nearer ring lies within 2h of the axis has at least axi_axis_alpha (1 - r_min / 2h), also in
     the inviscid run; default 0.01, below the viscous run's alpha, so only the inviscid run
-    changes; README, "Axisymmetric mode").
+    changes; README, "Axisymmetric mode"), dissipation_coefsound (0, the default: alpha, the
+    density diffusion delta and axi_axis_alpha act at the run's c0; a number: they are the values
+    at c0 = dissipation_coefsound sqrt(g depth) and are scaled by dissipation_coefsound /
+    coefsound, which keeps every term that scales with h c0 while a lower coefsound takes fewer
+    steps; README, "Axisymmetric mode", benchmarks/axi_same_dissipation.py).
     """
     amplitude: float
     period: float
@@ -159,6 +164,12 @@ class ForcedHeave:
     body_refine: int = 2
     axi_remesh: bool = False
     axi_axis_alpha: float = 0.01
+    dissipation_coefsound: float = 0.0
+
+    @property
+    def dissipation_scale(self) -> float:
+        """Factor on alpha, delta and axi_axis_alpha: dissipation_coefsound / coefsound (1 at 0)."""
+        return self.dissipation_coefsound / self.coefsound if self.dissipation_coefsound else 1.0
 
 
 @dataclass(frozen=True)
@@ -416,7 +427,11 @@ def parse_case(text: str, fname: str = "<case>") -> Case:
     body_refine = s.integer("body_refine", ForcedHeave.body_refine, ge=1, le=4)
     axi_remesh = s.boolean("axi_remesh", ForcedHeave.axi_remesh)
     axi_axis_alpha = s.number("axi_axis_alpha", ForcedHeave.axi_axis_alpha, ge=0, le=1)
+    diss_cs = s.number("dissipation_coefsound", 0.0, ge=0, le=100)
     s.finish()
+    if 0 < diss_cs < 5:
+        raise CaseError(f"{fname}: forced_heave.dissipation_coefsound = {diss_cs!r}: must be 0 (alpha and delta "
+                        "at the run's own c0) or in [5, 100], like coefsound")
     if damp_wl >= tank_wl:
         raise CaseError(f"{fname}: forced_heave.damping_wavelengths = {damp_wl:g}: must be < "
                         f"forced_heave.tank_wavelengths = {tank_wl:g} (the zone lies inside the tank)")
@@ -429,7 +444,7 @@ def parse_case(text: str, fname: str = "<case>") -> Case:
         raise CaseError(f"{fname}: forced_heave.amplitude = {fa!r}: must be < body.draft = {draft:g} [m] "
                         "(the cylinder would leave the water)")
     forced = ForcedHeave(fa, fp, dodp, alpha, fperiods, aperiods, tank_wl, damp_wl, tank_depth, coefsound, fh_boundary,
-                         axi_momentum, wall_force, body_refine, axi_remesh, axi_axis_alpha)
+                         axi_momentum, wall_force, body_refine, axi_remesh, axi_axis_alpha, diss_cs)
 
     # [time_domain]
     s = _Section(fname, "time_domain", raw.get("time_domain"))

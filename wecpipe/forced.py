@@ -278,11 +278,16 @@ def setup(case: Case, *, dp=None, d_over_dp=None, dim=3, quarter=True, amplitude
             sel &= walls[:, 1] > 0.0
         walls, wall_ghost = walls[sel], wall_ghost[sel]
     c0 = fh.coefsound * math.sqrt(g * depth)
+    # forced_heave.dissipation_coefsound: alpha, delta and the near-axis floor given at another
+    # c0, scaled so that alpha c0 and delta c0 (the [SPH-3] and [SPH-5] terms, about h c0) are
+    # those of that c0 (1 by default); benchmarks/axi_same_dissipation.py: Cd stays, in fewer steps
+    ds = fh.dissipation_scale
     st = sph.SolverSettings(dim=dim, dp=dp, c0=c0, coefh=coefh, rho0=rho0, gravity=g, axisymmetric=axi,
                             axi_momentum=fh.axi_momentum,
                             wall_force=fh.wall_force,
-                            alpha=fh.alpha if alpha is None else alpha,
-                            axis_alpha=fh.axi_axis_alpha if axi else 0.0,
+                            alpha=(fh.alpha if alpha is None else alpha) * ds,
+                            delta=sph.SolverSettings.delta * ds,
+                            axis_alpha=fh.axi_axis_alpha * ds if axi else 0.0,
                             boundary=fh.boundary if boundary is None else boundary,
                             lo=tuple(lo), hi=tuple(hi),
                             symmetry=((0.0 if quarter and not axi else None), (0.0 if quarter and dim == 3 else None)))

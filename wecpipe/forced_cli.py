@@ -100,7 +100,7 @@ def _run_key(case, fs, alpha, periods):
               "boundary": fs.settings.boundary}
     if fs.cleared:
         fields["cleared"] = fs.cleared
-    if fs.axisymmetric and alpha < fs.settings.axis_alpha:
+    if fs.axisymmetric and alpha * case.forced_heave.dissipation_scale < fs.settings.axis_alpha:
         # the near-axis viscosity floor acts (the inviscid run): not the run of earlier versions
         fields["axis_alpha"] = fs.settings.axis_alpha
     payload = json.dumps(fields, sort_keys=True)
@@ -155,7 +155,9 @@ def _one_run(case, fs, alpha, periods, out, tag, as_json, verbose):
         click.echo(f"\r  {tag}: t = {sim.time:.3f} / {t_end:.3f} s, {rate:.0f} steps/s, ETA {eta:.0f} s   ",
                    err=True, nl=False)
     import dataclasses
-    fs_run = dataclasses.replace(fs, settings=dataclasses.replace(fs.settings, alpha=alpha))
+    # alpha as given (the case's or --alpha), times forced_heave.dissipation_scale (1 by default)
+    fs_run = dataclasses.replace(fs, settings=dataclasses.replace(fs.settings,
+                                                                  alpha=alpha * case.forced_heave.dissipation_scale))
     saver = (lambda st: _save_checkpoint(ckpt, key, st)) if ckpt is not None else None
     try:
         r = forced.run(fs_run, periods, progress=progress, resume=resume, checkpoint=saver,
@@ -310,6 +312,8 @@ def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33
                "lattice_offsets": fs.offsets, "fluid_left_out": fs.cleared, "wall_force": fs.settings.wall_force,
                "body_refine": fs.body_refine, "remesh": fs.remesh,
                "axis_alpha": fs.settings.axis_alpha if fs.axisymmetric else None,
+               "c0": fs.settings.c0, "delta": fs.settings.delta,
+               "alpha_applied": visc_alpha * case.forced_heave.dissipation_scale,
                "rings_split": series["split"], "rings_merged": series["merged"],
                "particles_end": series["particles_end"],
                "bem_added_mass": a33_bem, "bem_radiation_damping": b33_bem,
