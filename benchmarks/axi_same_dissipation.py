@@ -44,13 +44,13 @@ def main():
     case = load_case(ROOT / "cases" / f"{args.case}.toml")
     fh0 = case.forced_heave
     scale = fh0.coefsound / args.coefsound
-    case = dataclasses.replace(case, forced_heave=dataclasses.replace(fh0, coefsound=args.coefsound))
+    # forced_heave.dissipation_coefsound: the case's alpha, delta and axi_axis_alpha scaled by `scale`
+    case = dataclasses.replace(case, forced_heave=dataclasses.replace(fh0, coefsound=args.coefsound,
+                                                                      dissipation_coefsound=fh0.coefsound))
     coeffs, _ = hydro.load_coefficients(case, None)
     a33, b33, _fe = coeffs.at(np.array([2 * math.pi / fh0.period]))
-    fs = forced.setup(case, dim="axi", d_over_dp=args.d_over_dp, alpha=fh0.alpha * scale)
+    fs = forced.setup(case, dim="axi", d_over_dp=args.d_over_dp)
     st = fs.settings
-    st = dataclasses.replace(st, delta=st.delta * scale, axis_alpha=st.axis_alpha * scale)
-    fs = dataclasses.replace(fs, settings=st)
     print(f"{args.case} axi D/dp {args.d_over_dp:g}: coefsound {args.coefsound:g} (c0 {st.c0:.3g} m/s), alpha "
           f"{st.alpha:.4g}, delta {st.delta:.4g}, axis_alpha {st.axis_alpha:.4g} (x {scale:.3g}: alpha c0, delta c0 "
           f"as at coefsound {fh0.coefsound:g}); {fs.particles.n} particles", flush=True)
