@@ -9,12 +9,28 @@ from wecpipe.cases import CaseError, load_case, parse_case, parse_range
 ROOT = Path(__file__).resolve().parents[1]
 
 
-@pytest.mark.parametrize("name", ["sphere", "cylinder1", "cylinder2"])
+@pytest.mark.parametrize("name", ["sphere", "cylinder1", "cylinder2", "cylinder2_axi"])
 def test_shipped_cases_load(name):
     c = load_case(ROOT / "cases" / f"{name}.toml")
     assert c.name == name
     # free floating: mass = displaced mass (SPEC section 1)
     assert math.isclose(c.body.mass, c.water.density * c.body.volume, rel_tol=1e-12)
+
+
+def test_the_one_command_cd_case_is_cylinder2_with_the_same_dissipation():
+    # cases/cylinder2_axi.toml runs cylinder2's axisymmetric forced heave at half the sound speed
+    # with alpha, delta and the near-axis floor scaled so that every h c0 term is that of
+    # coefsound 15, the sound speed of cylinder2's ladder (README, "Axisymmetric mode"). So it must
+    # be cylinder2 in everything but [forced_heave], and alpha c0 must be cylinder2's (to round-off).
+    from dataclasses import asdict
+    fast, ref = load_case(ROOT / "cases" / "cylinder2_axi.toml"), load_case(ROOT / "cases" / "cylinder2.toml")
+    for part in ("body", "water", "bem", "waves", "pto", "time_domain"):
+        assert asdict(getattr(fast, part)) == asdict(getattr(ref, part)), part
+    f, r = fast.forced_heave, ref.forced_heave
+    assert (f.amplitude, f.period, f.body_refine, f.axi_momentum) == (r.amplitude, r.period, r.body_refine, r.axi_momentum)
+    assert f.dim == "axi" and f.d_over_dp >= 50 and f.coefsound < r.coefsound
+    assert math.isclose(f.alpha * f.dissipation_scale * f.coefsound, r.alpha * r.coefsound, rel_tol=1e-12)
+    assert math.isclose(f.axi_axis_alpha * f.dissipation_scale * f.coefsound, r.axi_axis_alpha * r.coefsound, rel_tol=1e-12)
 
 
 def test_minimal_case_defaults():
@@ -35,6 +51,8 @@ def test_minimal_case_defaults():
     ('[body]\nshape = "cylinder"\ndiameter = 0.3\ndraft = 0.2\n[water]\ndepth = "shallow"\n', r"water.depth = 'shallow': must be a number or \"inf\""),
     ('[body]\nshape = "cylinder"\ndiameter = 0.3\ndraft = 0.2\n[forced_heave]\namplitude = 0.3\n', r"forced_heave.amplitude = 0.3: must be < body.draft"),
     ('[body]\nshape = "cylinder"\ndiameter = 0.3\ndraft = 0.2\n[bem]\nn_omega = 1.5\n', r"bem.n_omega = 1.5: must be an integer"),
+    ('[body]\nshape = "cylinder"\ndiameter = 0.3\ndraft = 0.2\n[forced_heave]\ndim = "4d"\n',
+     r'forced_heave.dim = .4d.: must be one of "3", "2", "axi"'),
     ('[body]\nshape = "cylinder"\ndiameter = 0.3\ndraft = 0.2\n[forced_heave]\naxi_axis_alpha = -0.01\n',
      r"forced_heave.axi_axis_alpha = -0.01: must be >= 0"),
     ('[bodyy]\nshape = "cylinder"\n', r"bodyy = .*unknown key"),

@@ -3,14 +3,17 @@ import dataclasses
 import functools
 import json
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
 from click.testing import CliRunner
 
 from wecpipe import forced
-from wecpipe.cases import CaseError, parse_case
+from wecpipe.cases import CaseError, load_case, parse_case
 from wecpipe.cli import cli
+
+ROOT = Path(__file__).resolve().parents[1]
 
 SECTION = """
 name = "section2d"
@@ -532,3 +535,65 @@ def test_dissipation_coefsound_keeps_the_h_c0_terms_at_a_lower_sound_speed(tmp_p
     r = CliRunner().invoke(cli, ["forced-heave", str(path), "--dim", "2", "--out", str(tmp_path / "never")])
     assert r.exit_code == 2 and "forced_heave.dissipation_coefsound = 3" in r.stderr
     assert len(r.stderr.strip().splitlines()) == 1 and not (tmp_path / "never").exists()
+
+
+def test_the_case_dim_chooses_the_geometry_and_the_options_override_it(tmp_path, monkeypatch):
+    # forced_heave.dim is the geometry `wecpipe forced-heave` runs when neither --dim nor
+    # --axisymmetric is given (cases/cylinder2_axi.toml sets "axi": the one-command Cd).
+    # It is not physics: the case hash leaves it out, since the run key carries the geometry.
+    from wecpipe import forced_cli
+    text = SECTION.format(period=0.8, periods=2, analysis=1, tank=0.75, damp=0.35)
+    assert parse_case(text, "s.toml").forced_heave.dim == "3"
+    axi = parse_case(text + 'dim = "axi"\n', "s.toml")
+    assert axi.forced_heave.dim == "axi" and axi.hash == parse_case(text, "s.toml").hash
+    assert parse_case(text + "dim = 2\n", "s.toml").forced_heave.dim == "2"
+    seen = []
+
+    def stop(case, *, dim, **kw):   # the set-up is told the geometry; stop there (no BEM, no run)
+        seen.append(dim)
+        raise KeyboardInterrupt
+    monkeypatch.setattr(forced_cli.forced, "setup", stop)
+    path = tmp_path / "s.toml"
+    path.write_text(text + 'dim = "axi"\n')
+    for args, label in (([], "axi"), (["--dim", "2"], 2), (["--dim", "3"], 3), (["--axisymmetric"], "axi")):
+        seen.clear()
+        r = CliRunner().invoke(cli, ["forced-heave", str(path), *args, "--out", str(tmp_path / "o")])
+        assert seen == [label], (args, seen, r.output)
+    path.write_text(text + 'dim = "2"\n')
+    seen.clear()
+    CliRunner().invoke(cli, ["forced-heave", str(path), "--out", str(tmp_path / "o")])
+    assert seen == [2]
+    path.write_text(text)   # no dim: 3D, as before the field existed
+    seen.clear()
+    CliRunner().invoke(cli, ["forced-heave", str(path), "--out", str(tmp_path / "o")])
+    assert seen == [3]
+    # an unknown geometry is refused with the field, the value and what is allowed
+    path.write_text(text + 'dim = "4"\n')
+    r = CliRunner().invoke(cli, ["forced-heave", str(path), "--out", str(tmp_path / "never")])
+    assert r.exit_code == 2 and "forced_heave.dim = '4'" in r.stderr and '"axi"' in r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1 and not (tmp_path / "never").exists()
+
+
+def test_radiation_share_is_b33_over_the_drag_damping_that_fh4_reads():
+    # The short-zone warning weighs a tank's reflection by B33 / B_drag, B_drag the linear
+    # damping whose force [FH-4] reads as the case's Cd. So a force a1 = -(B33 + B33/share) omega a
+    # must give back the case's Cd through fourier.coefficients (to round-off, 1e-12); and the
+    # two shipped cylinders give the figures the warning quotes (share 0.17 and 1.7, with their
+    # BEM B33 at the forcing period: 3.971 and 44.88 kg/s, cases/*.toml).
+    from types import SimpleNamespace
+
+    from wecpipe import forced_cli, fourier
+    for name, b33, expect in (("cylinder2", 3.971, 0.17), ("cylinder1", 44.88, 1.7)):
+        case = load_case(ROOT / "cases" / f"{name}.toml")
+        fh = case.forced_heave
+        fs = SimpleNamespace(omega=2 * math.pi / fh.period, amplitude=fh.amplitude, three_dimensional_force=True)
+        share = forced_cli._radiation_share(case, fs, b33)
+        assert round(share, 2 if share < 1 else 1) == expect
+        a1 = -(b33 + b33 / share) * fs.omega * fs.amplitude
+        fit = fourier.HarmonicFit(np.array([0.0]), np.array([a1]), np.array([1]))
+        co = fourier.coefficients(fit, omega=fs.omega, amplitude=fs.amplitude, density=case.water.density,
+                                  gravity=case.water.gravity, area=case.body.waterplane_area, radiation_damping=b33)
+        assert math.isclose(co.drag_coefficient, case.body.drag_coefficient, rel_tol=1e-12)
+    # unknown where there is no BEM B33, a 2D section, or no Cd in the case
+    assert forced_cli._radiation_share(case, fs, None) is None
+    assert forced_cli._radiation_share(case, SimpleNamespace(omega=1.0, amplitude=0.1, three_dimensional_force=False), 3.0) is None

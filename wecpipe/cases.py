@@ -146,7 +146,10 @@ class ForcedHeave:
     density diffusion delta and axi_axis_alpha act at the run's c0; a number: they are the values
     at c0 = dissipation_coefsound sqrt(g depth) and are scaled by dissipation_coefsound /
     coefsound, which keeps every term that scales with h c0 while a lower coefsound takes fewer
-    steps; README, "Axisymmetric mode", benchmarks/axi_same_dissipation.py).
+    steps; README, "Axisymmetric mode", benchmarks/axi_same_dissipation.py), dim (the geometry
+    `wecpipe forced-heave` runs when neither --dim nor --axisymmetric is given: "3", the default,
+    "2" or "axi"; a choice of model, not of physics, so it stays out of the case hash: the run
+    keys carry the geometry a run used).
     """
     amplitude: float
     period: float
@@ -165,6 +168,7 @@ class ForcedHeave:
     axi_remesh: bool = False
     axi_axis_alpha: float = 0.01
     dissipation_coefsound: float = 0.0
+    dim: str = "3"
 
     @property
     def dissipation_scale(self) -> float:
@@ -204,6 +208,7 @@ class Case:
         for (table, key), value in _ADDED_FIELDS.items():
             if d[table].get(key) == value:
                 del d[table][key]
+        del d["forced_heave"]["dim"]   # the geometry to run, not physics: the run keys carry it
         return hashlib.sha256(repr(sorted(d.items())).encode()).hexdigest()[:16]
 
     @property
@@ -428,6 +433,9 @@ def parse_case(text: str, fname: str = "<case>") -> Case:
     axi_remesh = s.boolean("axi_remesh", ForcedHeave.axi_remesh)
     axi_axis_alpha = s.number("axi_axis_alpha", ForcedHeave.axi_axis_alpha, ge=0, le=1)
     diss_cs = s.number("dissipation_coefsound", 0.0, ge=0, le=100)
+    if type(s.table.get("dim")) is int and s.table["dim"] in (2, 3):
+        s.table = {**s.table, "dim": str(s.table["dim"])}   # dim = 3 reads as dim = "3"
+    fh_dim = s.choice("dim", ForcedHeave.dim, ("3", "2", "axi"))
     s.finish()
     if 0 < diss_cs < 5:
         raise CaseError(f"{fname}: forced_heave.dissipation_coefsound = {diss_cs!r}: must be 0 (alpha and delta "
@@ -444,7 +452,7 @@ def parse_case(text: str, fname: str = "<case>") -> Case:
         raise CaseError(f"{fname}: forced_heave.amplitude = {fa!r}: must be < body.draft = {draft:g} [m] "
                         "(the cylinder would leave the water)")
     forced = ForcedHeave(fa, fp, dodp, alpha, fperiods, aperiods, tank_wl, damp_wl, tank_depth, coefsound, fh_boundary,
-                         axi_momentum, wall_force, body_refine, axi_remesh, axi_axis_alpha, diss_cs)
+                         axi_momentum, wall_force, body_refine, axi_remesh, axi_axis_alpha, diss_cs, fh_dim)
 
     # [time_domain]
     s = _Section(fname, "time_domain", raw.get("time_domain"))

@@ -429,9 +429,10 @@ def simulate(case, out, no_vtk, as_json, quiet, resume):
                    "(default: case forced_heave.axi_remesh; README, 'Axisymmetric mode').")
 @click.option("--quarter/--full", default=True, show_default=True,
               help="3D: a quarter tank with two symmetry planes (2D: a half); --full: the whole tank.")
-@click.option("--dim", type=click.Choice(["2", "3", "axi"]), default="3", show_default=True,
+@click.option("--dim", type=click.Choice(["2", "3", "axi"]), default=None,
               help="3: the body itself; 2: a rectangular (or circular) section of width D per unit length; "
-                   "axi: the body of revolution in the meridian plane (same as --axisymmetric).")
+                   "axi: the body of revolution in the meridian plane (same as --axisymmetric) "
+                   "(default: case forced_heave.dim, which defaults to 3).")
 @click.option("--axisymmetric", is_flag=True,
               help="Axisymmetric (r, z) SPH (SPEC section 5b): a body of revolution at about 2D cost.")
 @click.option("--dp-sweep", default=None, help="D1,D2,...: convergence study over these dp [m].")
@@ -449,13 +450,13 @@ def forced_heave(case, amplitude, period, dp, d_over_dp, alpha, inviscid, b33_so
     """
     from . import forced_cli
     if axisymmetric:
-        if dim not in ("3", "axi"):
+        if dim not in (None, "3", "axi"):
             raise InputError(f"--dim = {dim} with --axisymmetric: the axisymmetric model is its own geometry; "
                              "give one of --dim 2 and --axisymmetric")
         dim = "axi"
     forced_cli.command(case, amplitude=amplitude, period=period, dp=dp, d_over_dp=d_over_dp, alpha=alpha,
                        inviscid=inviscid, b33_source=b33_source, n_periods=n_periods, boundary=boundary,
-                       body_refine=body_refine, remesh=remesh, quarter=quarter, dim=dim if dim == "axi" else int(dim), dp_sweep=dp_sweep, d_over_dp_sweep=d_over_dp_sweep,
+                       body_refine=body_refine, remesh=remesh, quarter=quarter, dim=dim, dp_sweep=dp_sweep, d_over_dp_sweep=d_over_dp_sweep,
                        bem_file=bem_file, out=out, as_json=as_json, verbose=verbose)
 
 

@@ -190,11 +190,25 @@ def _analyse(case, fs, series, n_analysis, b33):
     return fit, co
 
 
+def _radiation_share(case, fs, b33_bem):
+    """B33 over the equivalent linear damping of the drag ([FD-4], [FH-4]) at the case's Cd, (4 / 3 pi) rho
+    Cd A omega a: the weight of the radiated wave (and of what a tank reflects of it) in the
+    part of the force the drag fit reads. None where it is unknown (2D, no BEM, Cd = 0)."""
+    cd = case.body.drag_coefficient
+    if b33_bem is None or not cd > 0 or not fs.three_dimensional_force:
+        return None
+    b_drag = 4 / (3 * math.pi) * case.water.density * cd * case.body.waterplane_area * fs.omega * fs.amplitude
+    return b33_bem / b_drag
+
+
 def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33_source, n_periods, boundary,
             body_refine=None, remesh=None,
             quarter, dim, dp_sweep, d_over_dp_sweep, bem_file, out, as_json, verbose):
     case = load_case(case_path)
     fh = case.forced_heave
+    # the geometry: --dim / --axisymmetric, else the case's forced_heave.dim ("2", "3" or "axi")
+    dim = fh.dim if dim is None else dim
+    dim = dim if dim == "axi" else int(dim)
     if dp is not None and d_over_dp is not None:
         raise InputError("--dp and --d-over-dp: give one of them, not both")
     if remesh and dim != "axi":
@@ -272,9 +286,14 @@ def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33
         back = forced.return_times(fs, case.body.radius)
         zone_wl = fs.damping_length / fs.wavelength
         if zone_wl < 0.99 and back["zone"] < periods:
+            share = _radiation_share(case, fs, b33_bem)
+            how = ("" if share is None else
+                   f"; how far it moves Cd scales with B33 (BEM) over the drag's equivalent linear damping "
+                   f"(4/3 pi) rho Cd_case A omega a, here {share:.2g}: with half a wavelength cylinder2's Cd (0.17) "
+                   "moved by 0.01 to 0.04, cylinder1's (1.7) by a third")
             _echo(f"  warning: the damping zone is {zone_wl:.2g} wavelengths long: the part of the radiated wave it "
                   f"reflects is back at the body after {back['zone']:.1f} periods, within the {periods} simulated, and "
-                  "moves the analysed force (cylinder1's per-period Cd fell from 1.4 to 0.93 with half a wavelength); "
+                  f"moves the analysed force{how}; "
                   "forced_heave.damping_wavelengths >= 1 is the default (README, 'Tank size')", as_json)
         tag = (f"axi_dodp{d_dp:.4g}" if fs.axisymmetric else f"{fs.dim}d_dodp{d_dp:.4g}_{'q' if fs.quarter else 'f'}")
         if fs.body_refine != ForcedHeave.body_refine:   # a body lattice other than the default's
