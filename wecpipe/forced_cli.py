@@ -282,7 +282,9 @@ def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33
                   "converged at order about 2 to 1.20 +- 0.05, with D/dp = 50 about 7 % above the limit "
                   "(the default tank's differs from the earlier tank's by 0.01 at D/dp = 50, 0.02 at 40, 0.04 at 30; cylinder1's, at KC 0.57, "
                   "moved by a third with the tank: not yet converged; README, 'Tank size'); particle areas drift "
-                  "without --remesh; --d-over-dp-sweep estimates the discretisation error of your body's Cd", as_json)
+                  "without --remesh; --d-over-dp-sweep estimates the discretisation error of your body's Cd; "
+                  "cases/cylinder2_axi.toml's [forced_heave] runs D/dp = 50 in about a third of the steps (README, "
+                  "'A Cd in under an hour')", as_json)
         back = forced.return_times(fs, case.body.radius)
         zone_wl = fs.damping_length / fs.wavelength
         if zone_wl < 0.99 and back["zone"] < periods:
