@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import subprocess
 import sys
 import time
@@ -84,7 +83,7 @@ def main():
         command = " ".join(cmd)
         print(command, flush=True)
         t0 = time.perf_counter()
-        p = subprocess.run(cmd, stdout=subprocess.PIPE, text=True, env={**os.environ})
+        p = subprocess.run(cmd, stdout=subprocess.PIPE, text=True)
         wall = time.perf_counter() - t0
         if p.returncode != 0:
             sys.exit(f"the command failed (exit status {p.returncode}); nothing recorded")

@@ -86,6 +86,12 @@ def _echo(msg, as_json):
     click.echo(msg, err=as_json)
 
 
+def _applied_alpha(case, alpha):
+    """The artificial viscosity a run applies: alpha as given (the case's or --alpha) times
+    forced_heave.dissipation_scale (1 by default; see forced.setup)."""
+    return alpha * case.forced_heave.dissipation_scale
+
+
 def _run_key(case, fs, alpha, periods):
     # the case hash covers the case's settings (forced_heave.wall_force among them), with the
     # body lattice the run uses (--body-refine or the case's): at dp it drops out of the hash,
@@ -100,7 +106,7 @@ def _run_key(case, fs, alpha, periods):
               "boundary": fs.settings.boundary}
     if fs.cleared:
         fields["cleared"] = fs.cleared
-    if fs.axisymmetric and alpha * case.forced_heave.dissipation_scale < fs.settings.axis_alpha:
+    if fs.axisymmetric and _applied_alpha(case, alpha) < fs.settings.axis_alpha:
         # the near-axis viscosity floor acts (the inviscid run): not the run of earlier versions
         fields["axis_alpha"] = fs.settings.axis_alpha
     payload = json.dumps(fields, sort_keys=True)
@@ -155,9 +161,7 @@ def _one_run(case, fs, alpha, periods, out, tag, as_json, verbose):
         click.echo(f"\r  {tag}: t = {sim.time:.3f} / {t_end:.3f} s, {rate:.0f} steps/s, ETA {eta:.0f} s   ",
                    err=True, nl=False)
     import dataclasses
-    # alpha as given (the case's or --alpha), times forced_heave.dissipation_scale (1 by default)
-    fs_run = dataclasses.replace(fs, settings=dataclasses.replace(fs.settings,
-                                                                  alpha=alpha * case.forced_heave.dissipation_scale))
+    fs_run = dataclasses.replace(fs, settings=dataclasses.replace(fs.settings, alpha=_applied_alpha(case, alpha)))
     saver = (lambda st: _save_checkpoint(ckpt, key, st)) if ckpt is not None else None
     try:
         r = forced.run(fs_run, periods, progress=progress, resume=resume, checkpoint=saver,
@@ -334,7 +338,7 @@ def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33
                "body_refine": fs.body_refine, "remesh": fs.remesh,
                "axis_alpha": fs.settings.axis_alpha if fs.axisymmetric else None,
                "c0": fs.settings.c0, "delta": fs.settings.delta,
-               "alpha_applied": visc_alpha * case.forced_heave.dissipation_scale,
+               "alpha_applied": _applied_alpha(case, visc_alpha),
                "rings_split": series["split"], "rings_merged": series["merged"],
                "particles_end": series["particles_end"],
                "bem_added_mass": a33_bem, "bem_radiation_damping": b33_bem,
