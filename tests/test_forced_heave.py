@@ -597,3 +597,29 @@ def test_radiation_share_is_b33_over_the_drag_damping_that_fh4_reads():
     # unknown where there is no BEM B33, a 2D section, or no Cd in the case
     assert forced_cli._radiation_share(case, fs, None) is None
     assert forced_cli._radiation_share(case, SimpleNamespace(omega=1.0, amplitude=0.1, three_dimensional_force=False), 3.0) is None
+
+
+@pytest.mark.parametrize("name,coefsound,warns", [("cylinder2_axi", None, False), ("cylinder2", 5.0, False),
+                                                  ("cylinder2", 3.0, True), ("cylinder1", 5.0, False)])
+def test_low_sound_speed_warning_follows_ten_times_the_edge_speed(name, coefsound, warns):
+    # Weak compressibility ([SPH-6]) wants c0 >= 10 |v|max; the fastest fluid sits at the body's
+    # edge, about 2 a omega (1.4 measured in cylinder2's axisymmetric run at D/dp = 50). For
+    # cylinder2 (a = 0.1 m, T = 1.2 s, depth 1 m) the bound 20 a omega = 10.47 m/s lies between
+    # coefsound 3 (9.40 m/s: warns) and 5 (15.66 m/s: quiet); the shipped fast case and
+    # cylinder1 (20 a omega = 3.77 m/s) stay quiet. The comparison is of numbers set by the case
+    # alone, so the thresholds are exact; the case loader's own floor is coefsound 5, so 3 is put
+    # straight into the settings.
+    import dataclasses
+    from types import SimpleNamespace
+
+    from wecpipe import forced_cli
+    case = load_case(ROOT / "cases" / f"{name}.toml")
+    fh = case.forced_heave
+    cs = fh.coefsound if coefsound is None else coefsound
+    c0 = cs * math.sqrt(case.water.gravity * case.water.depth)
+    case = dataclasses.replace(case, forced_heave=dataclasses.replace(fh, coefsound=cs))
+    fs = SimpleNamespace(omega=2 * math.pi / fh.period, amplitude=fh.amplitude, settings=SimpleNamespace(c0=c0))
+    msg = forced_cli._sound_speed_warning(case, fs)
+    assert (msg is not None) == warns, msg
+    if warns:
+        assert f"forced_heave.coefsound = {cs:g}" in msg and "10.5 m/s" in msg

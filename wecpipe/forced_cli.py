@@ -25,6 +25,11 @@ from .errors import InputError, SimulationError
 # published values of SPEC section 1 (for plots and the note, not used in any computation)
 PUBLISHED_CD = {"sphere": 0.78, "cylinder1": 1.65, "cylinder2": 1.50}
 CHECKPOINT_EVERY = 600.0   # s of wall time between checkpoints: a crash loses at most ten minutes
+# the fastest fluid near the body's edge over the body's speed amplitude a omega: 1.4 in
+# cylinder2's axisymmetric run at D/dp = 50 (0.75 m/s at a omega = 0.52 m/s, the end state of
+# results/fh_axi_cs6, README "A Cd in under an hour"); a sharper edge may give more, so the
+# low-c0 warning takes 2
+MACH_EDGE_FACTOR = 2.0
 
 
 def _checkpoint_path(path):
@@ -194,6 +199,19 @@ def _analyse(case, fs, series, n_analysis, b33):
     return fit, co
 
 
+def _sound_speed_warning(case, fs):
+    """Why c0 is too low for this body's motion, or None: weak compressibility ([SPH-6], SPEC
+    section 5) keeps density errors near 1 % only while c0 >= 10 |v|max, and the fastest fluid
+    is at the body's edge, about MACH_EDGE_FACTOR a omega."""
+    v_edge = MACH_EDGE_FACTOR * fs.amplitude * fs.omega
+    if fs.settings.c0 >= 10.0 * v_edge:
+        return None
+    return (f"c0 = {fs.settings.c0:.3g} m/s (forced_heave.coefsound = {case.forced_heave.coefsound:g}) is below "
+            f"10 |v|max = {10.0 * v_edge:.3g} m/s, |v|max being about {MACH_EDGE_FACTOR:g} a omega = {v_edge:.3g} m/s "
+            "at the body's edge: density errors grow past 1 %; raise forced_heave.coefsound (README, 'A Cd in under "
+            "an hour')")
+
+
 def _radiation_share(case, fs, b33_bem):
     """B33 over the equivalent linear damping of the drag ([FD-4], [FH-4]) at the case's Cd, (4 / 3 pi) rho
     Cd A omega a: the weight of the radiated wave (and of what a tank reflects of it) in the
@@ -301,6 +319,9 @@ def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33
                   f"reflects is back at the body after {back['zone']:.1f} periods, within the {periods} simulated, and "
                   f"moves the analysed force{how}; "
                   "forced_heave.damping_wavelengths >= 1 is the default (README, 'Tank size')", as_json)
+        slow = _sound_speed_warning(case, fs)
+        if slow:
+            _echo("  warning: " + slow, as_json)
         tag = (f"axi_dodp{d_dp:.4g}" if fs.axisymmetric else f"{fs.dim}d_dodp{d_dp:.4g}_{'q' if fs.quarter else 'f'}")
         if fs.body_refine != ForcedHeave.body_refine:   # a body lattice other than the default's
             tag += f"_body{fs.body_refine}"
