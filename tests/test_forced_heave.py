@@ -608,17 +608,15 @@ def test_low_sound_speed_warning_follows_ten_times_the_edge_speed(name, coefsoun
     # coefsound 3 (9.40 m/s: warns) and 5 (15.66 m/s: quiet); the shipped fast case and
     # cylinder1 (20 a omega = 3.77 m/s) stay quiet. The comparison is of numbers set by the case
     # alone, so the thresholds are exact; the case loader's own floor is coefsound 5, so 3 is put
-    # straight into the settings.
+    # straight into the parsed case. The set-up is forced.setup's (a coarse 2D one: c0, a and
+    # omega do not depend on the geometry or dp).
     import dataclasses
-    from types import SimpleNamespace
 
     from wecpipe import forced_cli
     case = load_case(ROOT / "cases" / f"{name}.toml")
-    fh = case.forced_heave
-    cs = fh.coefsound if coefsound is None else coefsound
-    c0 = cs * math.sqrt(case.water.gravity * case.water.depth)
-    case = dataclasses.replace(case, forced_heave=dataclasses.replace(fh, coefsound=cs))
-    fs = SimpleNamespace(omega=2 * math.pi / fh.period, amplitude=fh.amplitude, settings=SimpleNamespace(c0=c0))
+    cs = case.forced_heave.coefsound if coefsound is None else coefsound
+    case = dataclasses.replace(case, forced_heave=dataclasses.replace(case.forced_heave, coefsound=cs))
+    fs = forced.setup(case, dim=2, d_over_dp=30)
     msg = forced_cli._sound_speed_warning(case, fs)
     assert (msg is not None) == warns, msg
     if warns:

@@ -26,8 +26,8 @@ from .errors import InputError, SimulationError
 PUBLISHED_CD = {"sphere": 0.78, "cylinder1": 1.65, "cylinder2": 1.50}
 CHECKPOINT_EVERY = 600.0   # s of wall time between checkpoints: a crash loses at most ten minutes
 # the fastest fluid near the body's edge over the body's speed amplitude a omega: 1.4 in
-# cylinder2's axisymmetric run at D/dp = 50 (0.75 m/s at a omega = 0.52 m/s, the end state of
-# results/fh_axi_cs6, README "A Cd in under an hour"); a sharper edge may give more, so the
+# cylinder2's axisymmetric run at D/dp = 50 (0.75 m/s at a omega = 0.52 m/s in the end state of
+# its coefsound 6 run, README "A Cd in under an hour"); a sharper edge may give more, so the
 # low-c0 warning takes 2
 MACH_EDGE_FACTOR = 2.0
 
