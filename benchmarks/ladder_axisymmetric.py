@@ -75,7 +75,7 @@ def from_cli(name, case, d_over_dp, periods, body_refine, out):
     cmd = ["forced-heave", ROOT / "cases" / f"{name}.toml", "--axisymmetric", "--d-over-dp", f"{d_over_dp:g}",
            "--periods", periods, "--body-refine", body_refine, "--json", "--out", out]
     row = {"case": name, "d_over_dp": d_over_dp, "axi_momentum": fh.axi_momentum, "coefsound": fh.coefsound,
-           "body_refine": body_refine, "periods": periods, "alpha": fh.alpha, "amplitude": fh.amplitude,
+           "dissipation_coefsound": fh.dissipation_coefsound, "body_refine": body_refine, "periods": periods, "alpha": fh.alpha, "amplitude": fh.amplitude,
            "tank_wavelengths": fh.tank_wavelengths, "damping_wavelengths": fh.damping_wavelengths,
            "period": fh.period, "command": " ".join(["wecpipe"] + [str(a) for a in cmd]).replace(str(ROOT) + "/", "")}
     try:
@@ -115,7 +115,7 @@ def one(name, d_over_dp, periods, alpha=None, form="ring", coefsound=None, body_
     alpha = case.forced_heave.alpha if alpha is None else alpha
     fs = forced.setup(case, dim="axi", d_over_dp=d_over_dp, alpha=alpha)
     row = {"case": name, "d_over_dp": d_over_dp, "axi_momentum": form, "coefsound": fh.coefsound,
-           "body_refine": fs.body_refine, "dp": fs.dp,
+           "dissipation_coefsound": fh.dissipation_coefsound, "body_refine": fs.body_refine, "dp": fs.dp,
            "tank_wavelengths": fh.tank_wavelengths, "damping_wavelengths": fh.damping_wavelengths,
            "alpha": alpha,
            "particles": fs.counts["total"],
@@ -195,6 +195,7 @@ def normalise(rows):
     for r in rows:
         r.setdefault("axi_momentum", "ring_uncorrected")   # written before the corrected form
         r.setdefault("coefsound", 15.0)                    # written before --coefsound
+        r.setdefault("dissipation_coefsound", 0.0)         # before it existed: alpha at the run's c0
         r.setdefault("body_refine", 1)                     # written before body_refine (dp/1)
         r.setdefault("tank_wavelengths", 1.0)              # written before README 'Tank size':
         r.setdefault("damping_wavelengths", 0.5)           # the earlier default tank

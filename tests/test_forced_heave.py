@@ -621,3 +621,29 @@ def test_low_sound_speed_warning_follows_ten_times_the_edge_speed(name, coefsoun
     assert (msg is not None) == warns, msg
     if warns:
         assert f"forced_heave.coefsound = {cs:g}" in msg and "10.5 m/s" in msg
+
+
+@pytest.mark.parametrize("name,b33,coefsound,warns", [
+    ("cylinder1", 44.88, 5.0, True), ("cylinder1", 44.88, 7.5, True), ("cylinder1", 44.88, 15.0, False),
+    ("cylinder2", 3.971, 5.0, False), ("cylinder2_axi", 3.971, None, False), ("cylinder1", None, 5.0, False)])
+def test_low_sound_speed_warns_where_the_radiation_damping_weighs(name, b33, coefsound, warns):
+    # A reduced c0 left cylinder2's Cd (B33 over the drag's linear damping 0.17) within 0.02 of
+    # coefsound 15, while cylinder1's (1.7) scattered by 0.3 over coefsound 5, 7.5 and 15 (D/dp =
+    # 28, six periods; README, 'A Cd in under an hour'). So a run below the default coefsound warns when that ratio
+    # passes RADIATION_SHARE_LOW_C0 = 0.5: cylinder1 at 5 and 7.5 warns, at 15 it does not;
+    # cylinder2 and the shipped fast case (both 0.17) stay quiet, and so does a run with no BEM
+    # B33 (the ratio unknown). B33 is the BEM value at the forcing period (cases/*.toml, as in
+    # the test above). The thresholds are comparisons of numbers set by the case alone: exact.
+    import dataclasses
+    from types import SimpleNamespace
+
+    from wecpipe import forced_cli
+    case = load_case(ROOT / "cases" / f"{name}.toml")
+    if coefsound is not None:
+        case = dataclasses.replace(case, forced_heave=dataclasses.replace(case.forced_heave, coefsound=coefsound))
+    fh = case.forced_heave
+    fs = SimpleNamespace(omega=2 * math.pi / fh.period, amplitude=fh.amplitude, three_dimensional_force=True)
+    msg = forced_cli._low_c0_radiation_warning(case, forced_cli._radiation_share(case, fs, b33))
+    assert (msg is not None) == warns, msg
+    if warns:
+        assert f"forced_heave.coefsound = {fh.coefsound:g} is below 15" in msg and "weighs 1.7 times" in msg

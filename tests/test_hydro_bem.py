@@ -50,7 +50,7 @@ def test_haskind_finite_depth():
     np.testing.assert_allclose(c.radiation_damping[sel], bh[sel], rtol=0.05)
 
 
-def test_convention_long_wave_excitation(cyl_coeffs):
+def test_convention_long_wave_excitation(cyl_case, cyl_coeffs):
     # exp(+i omega t): at long waves Fe -> K33 - omega^2 (rho V + A33), real and in phase with
     # eta (the body follows the surface). At omega = 1 rad/s (k R = 0.015) the next terms and
     # the coarse mesh's 2 % volume error leave 3 %; the phase is within 1 degree of zero.
@@ -62,10 +62,8 @@ def test_convention_long_wave_excitation(cyl_coeffs):
     # the conversion from Capytaine's exp(-i w t) is exactly a complex conjugate (SPEC section 2)
     import xarray as xr
     from capytaine.io.xarray import merge_complex_values
-    from wecpipe import hydro as h
-    import glob
-    import os
-    path = glob.glob(os.path.join(os.environ["WECPIPE_CACHE"], "bem", "coarse_cylinder-*.nc"))[0]
+    path = hydro.cache_path(cyl_case)
+    assert path.exists(), path
     raw = merge_complex_values(xr.open_dataset(path))["excitation_force"].values.ravel()
     np.testing.assert_array_equal(c.excitation, np.conj(raw))
 
@@ -76,6 +74,23 @@ def test_cache_hit_and_key(cyl_case, cyl_coeffs):
     np.testing.assert_allclose(c2.added_mass, cyl_coeffs.added_mass, rtol=1e-14)
     other = parse_case(COARSE_CYLINDER.replace("draft = 0.28", "draft = 0.25"), "x.toml")
     assert hydro.bem_key(other) != hydro.bem_key(cyl_case)
+    assert hydro.cache_path(other) != hydro.cache_path(cyl_case)
+
+
+def test_cases_that_differ_only_outside_the_bem_share_its_cache(cyl_case, cyl_coeffs):
+    # cases/cylinder2_axi.toml is cylinder2.toml with its own [forced_heave]: the same body,
+    # water and panels, so the same coefficients. Named by the case, the cache solved them twice
+    # (8 min for cylinder1 and a copy of it with another [forced_heave]); named by the key, a renamed case with another forced-heave set-up
+    # reads the first one's file (the coefficients bitwise equal), while any change to the body,
+    # water or panels still solves again (test_cache_hit_and_key).
+    renamed = parse_case(COARSE_CYLINDER.replace('name = "coarse_cylinder"', 'name = "another_name"')
+                         .replace("[time_domain]", "[forced_heave]\nperiods = 4\n[time_domain]"), "y.toml")
+    assert renamed.name != cyl_case.name and renamed.forced_heave != cyl_case.forced_heave
+    assert hydro.cache_path(renamed) == hydro.cache_path(cyl_case)
+    c2, info = hydro.bem(renamed)
+    assert info["cached"]
+    np.testing.assert_array_equal(c2.added_mass, cyl_coeffs.added_mass)
+    np.testing.assert_array_equal(c2.excitation, cyl_coeffs.excitation)
 
 
 def test_interpolation_inside_band_only(cyl_coeffs):

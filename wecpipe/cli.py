@@ -72,9 +72,9 @@ def _load(case_path):
 def _coeffs(case, bem_file, verbose, as_json):
     from . import hydro
     if verbose or bem_file is None:
-        from .hydro import bem_key, cache_dir
+        from .hydro import cache_path
         if bem_file is None:
-            p = cache_dir() / "bem" / f"{case.name}-{bem_key(case)}.nc"
+            p = cache_path(case)
             if not p.exists():
                 click.echo(f"solving BEM for {case.name} ({case.bem.n_omega} frequencies; cached afterwards)...",
                            err=True)

@@ -30,6 +30,15 @@ CHECKPOINT_EVERY = 600.0   # s of wall time between checkpoints: a crash loses a
 # its coefsound 6 run, README "A Cd in under an hour"); a sharper edge may give more, so the
 # low-c0 warning takes 2
 MACH_EDGE_FACTOR = 2.0
+# Below the default sound speed (coefsound 15, the ladders'), Cd was measured unchanged only where
+# the radiation damping is a small part of the damping the drag fit reads: cylinder2 (B33 over the
+# drag's equivalent linear damping 0.17) gave Cd within 0.02 of coefsound 15 at 5, 6 and 7.5
+# (D/dp = 50), while cylinder1 (1.7) gave 1.17, 1.47 and 1.37 at 5, 7.5 and 15 (D/dp = 28, six
+# periods, README "A Cd in under an hour"): no trend in c0, but the total damping moves by a few
+# per cent from period to period and run to run, and that weighs in Cd in proportion to the
+# ratio. At 0.5 cylinder1's 0.15 scatter would be about 0.05 in Cd, the uncertainty wecpipe
+# quotes for cylinder2; above it a run below coefsound 15 warns.
+RADIATION_SHARE_LOW_C0 = 0.5
 
 
 def _checkpoint_path(path):
@@ -212,6 +221,21 @@ def _sound_speed_warning(case, fs):
             "an hour')")
 
 
+def _low_c0_radiation_warning(case, share):
+    """Why this body's Cd should not be taken from a run below the default sound speed, or None:
+    the reduced c0 of cases/cylinder2_axi.toml was validated on a drag-dominated body only
+    (RADIATION_SHARE_LOW_C0)."""
+    cs = case.forced_heave.coefsound
+    if cs >= ForcedHeave.coefsound or share is None or share <= RADIATION_SHARE_LOW_C0:
+        return None
+    return (f"forced_heave.coefsound = {cs:g} is below {ForcedHeave.coefsound:g} and the radiation damping weighs "
+            f"{share:.2g} times the drag's equivalent linear damping (B33 (BEM) over (4/3 pi) rho Cd_case A omega a): "
+            f"above {RADIATION_SHARE_LOW_C0:g} the reduced sound speed is not validated, and Cd scatters with the run's "
+            "settings (cylinder1, 1.7: 1.17, 1.47, 1.37 at coefsound 5, 7.5, 15; cylinder2, 0.17: within 0.02); "
+            f"take this body's Cd at coefsound = {ForcedHeave.coefsound:g}, over several periods (README, 'A Cd in "
+            "under an hour')")
+
+
 def _radiation_share(case, fs, b33_bem):
     """B33 over the equivalent linear damping of the drag ([FD-4], [FH-4]) at the case's Cd, (4 / 3 pi) rho
     Cd A omega a: the weight of the radiated wave (and of what a tank reflects of it) in the
@@ -305,8 +329,8 @@ def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33
                   "(the default tank's differs from the earlier tank's by 0.01 at D/dp = 50, 0.02 at 40, 0.04 at 30; cylinder1's, at KC 0.57, "
                   "moved by a third with the tank: not yet converged; README, 'Tank size'); particle areas drift "
                   "without --remesh; --d-over-dp-sweep estimates the discretisation error of your body's Cd; "
-                  "cases/cylinder2_axi.toml's [forced_heave] runs D/dp = 50 in about a third of the steps (README, "
-                  "'A Cd in under an hour')", as_json)
+                  "cases/cylinder2_axi.toml's [forced_heave] runs D/dp = 50 in about a third of the steps, for bodies "
+                  "whose Cd outweighs the radiation damping (README, 'A Cd in under an hour')", as_json)
         back = forced.return_times(fs, case.body.radius)
         zone_wl = fs.damping_length / fs.wavelength
         if zone_wl < 0.99 and back["zone"] < periods:
@@ -322,6 +346,9 @@ def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33
         slow = _sound_speed_warning(case, fs)
         if slow:
             _echo("  warning: " + slow, as_json)
+        radiating = _low_c0_radiation_warning(case, _radiation_share(case, fs, b33_bem))
+        if radiating:
+            _echo("  warning: " + radiating, as_json)
         tag = (f"axi_dodp{d_dp:.4g}" if fs.axisymmetric else f"{fs.dim}d_dodp{d_dp:.4g}_{'q' if fs.quarter else 'f'}")
         if fs.body_refine != ForcedHeave.body_refine:   # a body lattice other than the default's
             tag += f"_body{fs.body_refine}"

@@ -138,6 +138,13 @@ def bem_key(case: Case) -> str:
     return hashlib.sha256(json.dumps(payload, sort_keys=True).encode()).hexdigest()[:20]
 
 
+def cache_path(case: Case) -> Path:
+    """The cache file of the case's BEM: named by the body's shape and bem_key alone, not the
+    case's name, so that case files that differ only outside [body], [water] and [bem] (a
+    forced-heave set-up copied from cylinder1.toml, say) share one solve."""
+    return cache_dir() / "bem" / f"{case.body.shape}-{bem_key(case)}.nc"
+
+
 def solve_grid(case: Case) -> np.ndarray:
     """Solved frequencies: uniform in omega over [omega_min, omega_max] (uniform spacing
     also serves the radiation-kernel integral of the time-domain model)."""
@@ -189,7 +196,7 @@ def bem(case: Case, *, use_cache=True, progress=None) -> tuple[HydroCoefficients
     "wall_time_s": solve time or 0}.
     """
     import time
-    path = cache_dir() / "bem" / f"{case.name}-{bem_key(case)}.nc"
+    path = cache_path(case)
     if use_cache and path.exists():
         try:
             coeffs = read_capytaine(path, case)
