@@ -139,9 +139,9 @@ def test_a_repeated_command_reads_back_the_area_range_and_ring_counts(tmp_path, 
     # area range (a dataset of /result, which the read-back once missed, reporting (1, 1) and
     # rewriting the file with it) and the splitting and merging counts
     case = tmp_path / "c.toml"
-    # cylinder2's body in deep water, with a coarse BEM (seconds), in the smaller tank of the
-    # earlier default (the subject is the read-back, not the tank)
-    case.write_text(cyl_case.text + "[forced_heave]\ntank_wavelengths = 1.0\ndamping_wavelengths = 0.5\n")
+    # cylinder2's body in deep water, with a coarse BEM (seconds), in the cut tank of the test
+    # above (0.4 wavelengths, a 0.2 band: the subject is the read-back, not the tank)
+    case.write_text(cyl_case.text + "[forced_heave]\ntank_wavelengths = 0.4\ndamping_wavelengths = 0.2\n")
     args = ["forced-heave", str(case), "--axisymmetric", "--remesh", "--d-over-dp", "7", "--periods", "2",
             "--json", "--out", str(tmp_path / "o"), "--bem-file", str(cyl_nc)]
     first = CliRunner().invoke(cli, args)
@@ -150,5 +150,6 @@ def test_a_repeated_command_reads_back_the_area_range_and_ring_counts(tmp_path, 
     assert again.exit_code == 0 and "not repeated" in again.stderr
     a, b = json.loads(first.stdout), json.loads(again.stdout)
     assert a["particle_area_range"] != [1.0, 1.0]   # the relaxation alone moves the areas
+    assert a["rings_split"] + a["rings_merged"] > 0    # counts worth reading back
     for k in ("particle_area_range", "rings_split", "rings_merged", "particles_end", "drag_coefficient"):
         assert b[k] == a[k], k
