@@ -34,9 +34,9 @@ MACH_EDGE_FACTOR = 2.0
 # the radiation damping is a small part of the damping the drag fit reads: cylinder2 (B33 over the
 # drag's equivalent linear damping 0.17) gave Cd within 0.02 of coefsound 15 at 5, 6 and 7.5
 # (D/dp = 50), while cylinder1 (1.7) gave 1.17, 1.47 and 1.37 at 5, 7.5 and 15 (D/dp = 28, six
-# periods, README "A Cd in under an hour"): no trend in c0, but the total damping moves by a few
-# per cent from period to period and run to run, and that weighs in Cd in proportion to the
-# ratio. At 0.5 cylinder1's 0.15 scatter would be about 0.05 in Cd, the uncertainty wecpipe
+# periods, README "A Cd in under an hour"), and 1.44 at 15 with the amplitude 1e-4 larger: no
+# trend in c0, but the total damping moves by a few per cent from period to period and run to
+# run, and that weighs in Cd in proportion to the ratio. At 0.5 cylinder1's 0.15 scatter would be about 0.05 in Cd, the uncertainty wecpipe
 # quotes for cylinder2; above it a run below coefsound 15 warns.
 RADIATION_SHARE_LOW_C0 = 0.5
 
