@@ -18,9 +18,8 @@ is cylinder1 at the fast sound speed of cylinder2_axi. The Cd is set beside the 
 coefsound 15 rows of the same body, D/dp and number of periods. --read takes a finished run's
 --json output instead of running (for a run made by hand; --command-wall gives its
 whole-command wall time, e.g. from /usr/bin/time; without it the row carries the SPH run's own
-wall time only). The command resumes from its
-checkpoint when stopped, so a row whose run was continued is marked `resumed` and its wall
-time is not a timing. Run alone (OpenMP threads spin). Writes benchmarks/axi_one_command.json
+wall time only). The command resumes from its checkpoint when stopped, so a row whose run was
+continued is marked `resumed` and its wall time is not a timing. Run alone (OpenMP threads spin). Writes benchmarks/axi_one_command.json
 (rows keyed by case, D/dp, coefsound and tank; a rerun replaces its row).
 """
 from __future__ import annotations
@@ -114,8 +113,9 @@ def main():
         result = json.loads(p.stdout)
     cd, spread = result["drag_coefficient"], result["spread"]["drag_coefficient"]
     row = {"case": case.name, "d_over_dp": result["d_over_dp"], "coefsound": fh.coefsound,
-           "periods": result.get("periods"), "dissipation_coefsound": fh.dissipation_coefsound, "tank_wavelengths": tank, "damping_wavelengths": zone,
-           "command": command, "set": sets, "command_wall_s": wall, "sph_wall_s": result["wall_time_s"], "resumed": resumed,
+           "periods": result.get("periods"), "dissipation_coefsound": fh.dissipation_coefsound,
+           "tank_wavelengths": tank, "damping_wavelengths": zone, "command": command, "set": sets,
+           "command_wall_s": wall, "sph_wall_s": result["wall_time_s"], "resumed": resumed,
            "particles": result["particles"], "steps": result["steps"], "drag_coefficient": cd,
            "spread": result["spread"], "per_period": result["per_period"], "added_mass": result["added_mass"],
            "bem_added_mass": result.get("bem_added_mass"), "c0": result.get("c0"),

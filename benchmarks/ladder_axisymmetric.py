@@ -75,7 +75,8 @@ def from_cli(name, case, d_over_dp, periods, body_refine, out):
     cmd = ["forced-heave", ROOT / "cases" / f"{name}.toml", "--axisymmetric", "--d-over-dp", f"{d_over_dp:g}",
            "--periods", periods, "--body-refine", body_refine, "--json", "--out", out]
     row = {"case": name, "d_over_dp": d_over_dp, "axi_momentum": fh.axi_momentum, "coefsound": fh.coefsound,
-           "dissipation_coefsound": fh.dissipation_coefsound, "body_refine": body_refine, "periods": periods, "alpha": fh.alpha, "amplitude": fh.amplitude,
+           "dissipation_coefsound": fh.dissipation_coefsound, "body_refine": body_refine, "periods": periods,
+           "alpha": fh.alpha, "amplitude": fh.amplitude,
            "tank_wavelengths": fh.tank_wavelengths, "damping_wavelengths": fh.damping_wavelengths,
            "period": fh.period, "command": " ".join(["wecpipe"] + [str(a) for a in cmd]).replace(str(ROOT) + "/", "")}
     try:

@@ -629,8 +629,8 @@ def test_low_sound_speed_warning_follows_ten_times_the_edge_speed(name, coefsoun
 def test_low_sound_speed_warns_where_the_radiation_damping_weighs(name, b33, coefsound, warns):
     # A reduced c0 left cylinder2's Cd (B33 over the drag's linear damping 0.17) within 0.02 of
     # coefsound 15, while cylinder1's (1.7) scattered by 0.3 over coefsound 5, 7.5 and 15 (D/dp =
-    # 28, six periods; README, 'A Cd in under an hour'). So a run below the default coefsound warns when that ratio
-    # passes RADIATION_SHARE_LOW_C0 = 0.5: cylinder1 at 5 and 7.5 warns, at 15 it does not;
+    # 28, six periods; README, 'A Cd in under an hour'). So a run below the default coefsound
+    # warns when that ratio passes RADIATION_SHARE_LOW_C0 = 0.5: cylinder1 at 5 and 7.5 warns, at 15 it does not;
     # cylinder2 and the shipped fast case (both 0.17) stay quiet, and so does a run with no BEM
     # B33 (the ratio unknown). B33 is the BEM value at the forcing period (cases/*.toml, as in
     # the test above). The thresholds are comparisons of numbers set by the case alone: exact.

@@ -80,9 +80,10 @@ def test_cache_hit_and_key(cyl_case, cyl_coeffs):
 def test_cases_that_differ_only_outside_the_bem_share_its_cache(cyl_case, cyl_coeffs):
     # cases/cylinder2_axi.toml is cylinder2.toml with its own [forced_heave]: the same body,
     # water and panels, so the same coefficients. Named by the case, the cache solved them twice
-    # (8 min for cylinder1 and a copy of it with another [forced_heave]); named by the key, a renamed case with another forced-heave set-up
-    # reads the first one's file (the coefficients bitwise equal), while any change to the body,
-    # water or panels still solves again (test_cache_hit_and_key).
+    # (8 min for cylinder1 and a copy of it with another [forced_heave]); named by the key, a
+    # renamed case with another forced-heave set-up reads the first one's file (the coefficients
+    # bitwise equal), while any change to the body, water or panels still solves again
+    # (test_cache_hit_and_key).
     renamed = parse_case(COARSE_CYLINDER.replace('name = "coarse_cylinder"', 'name = "another_name"')
                          .replace("[time_domain]", "[forced_heave]\nperiods = 4\n[time_domain]"), "y.toml")
     assert renamed.name != cyl_case.name and renamed.forced_heave != cyl_case.forced_heave

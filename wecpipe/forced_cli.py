@@ -36,8 +36,9 @@ MACH_EDGE_FACTOR = 2.0
 # (D/dp = 50), while cylinder1 (1.7) gave 1.17, 1.47 and 1.37 at 5, 7.5 and 15 (D/dp = 28, six
 # periods, README "A Cd in under an hour"), and 1.44 at 15 with the amplitude 1e-4 larger: no
 # trend in c0, but the total damping moves by a few per cent from period to period and run to
-# run, and that weighs in Cd in proportion to the ratio. At 0.5 cylinder1's 0.15 scatter would be about 0.05 in Cd, the uncertainty wecpipe
-# quotes for cylinder2; above it a run below coefsound 15 warns.
+# run, and that weighs in Cd in proportion to the ratio. At 0.5 cylinder1's scatter (0.14 at 1.7)
+# would be about 0.04 in Cd, inside the 0.05 uncertainty wecpipe quotes for cylinder2; above it
+# a run below coefsound 15 warns.
 RADIATION_SHARE_LOW_C0 = 0.5
 
 
@@ -333,8 +334,8 @@ def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33
                   "whose Cd outweighs the radiation damping (README, 'A Cd in under an hour')", as_json)
         back = forced.return_times(fs, case.body.radius)
         zone_wl = fs.damping_length / fs.wavelength
+        share = _radiation_share(case, fs, b33_bem)   # weighs both the short zone and a low c0
         if zone_wl < 0.99 and back["zone"] < periods:
-            share = _radiation_share(case, fs, b33_bem)
             how = ("" if share is None else
                    f"; how far it moves Cd scales with B33 (BEM) over the drag's equivalent linear damping "
                    f"(4/3 pi) rho Cd_case A omega a, here {share:.2g}: with half a wavelength cylinder2's Cd (0.17) "
@@ -346,7 +347,7 @@ def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33
         slow = _sound_speed_warning(case, fs)
         if slow:
             _echo("  warning: " + slow, as_json)
-        radiating = _low_c0_radiation_warning(case, _radiation_share(case, fs, b33_bem))
+        radiating = _low_c0_radiation_warning(case, share)
         if radiating:
             _echo("  warning: " + radiating, as_json)
         tag = (f"axi_dodp{d_dp:.4g}" if fs.axisymmetric else f"{fs.dim}d_dodp{d_dp:.4g}_{'q' if fs.quarter else 'f'}")
