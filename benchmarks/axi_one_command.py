@@ -19,8 +19,9 @@ coefsound 15 rows of the same body, D/dp and number of periods. --read takes a f
 --json output instead of running (for a run made by hand; --command-wall gives its
 whole-command wall time, e.g. from /usr/bin/time; without it the row carries the SPH run's own
 wall time only). The command resumes from its checkpoint when stopped, so a row whose run was
-continued is marked `resumed` and its wall time is not a timing. Run alone (OpenMP threads spin). Writes benchmarks/axi_one_command.json
-(rows keyed by case, D/dp, coefsound and tank; a rerun replaces its row).
+continued is marked `resumed` and its wall time is not a timing. Run alone (OpenMP threads
+spin). Writes benchmarks/axi_one_command.json (rows keyed by case, D/dp, coefsound and tank; a
+rerun replaces its row).
 """
 from __future__ import annotations
 
