@@ -158,32 +158,46 @@ def costs(rows, target=50):
     return {c: extrapolate([q for q in rows if q["case"] == c], target) for c in REFERENCE}
 
 
-def default_rows(rows, name):
-    """The finished runs of case `name` with the default form, sound speed and body lattice,
-    the latest at each D/dp (timing does not matter here, so shared-CPU rows count)."""
+def default_rows(rows, name, periods=3):
+    """The finished runs of case `name` over `periods` periods with the default form, sound speed
+    and body lattice, the latest at each D/dp (timing does not matter here, so shared-CPU rows
+    count)."""
     return {r["d_over_dp"]: r for r in rows if r["case"] == name and r["status"] == "ok"
             and r.get("axi_momentum") == "ring" and r.get("coefsound", 15.0) == 15.0
-            and r.get("body_refine", 1) == 2 and r.get("periods") == 3 and same_tank(r)}
+            and r.get("body_refine", 1) == 2 and r.get("periods") == periods and same_tank(r)}
+
+
+def ladder_rows(rows, name):
+    """The ladder that convergence() reads for case `name`: the default runs of the longest
+    duration that has three resolutions or more, as (periods, rows by D/dp); (None, {}) for none.
+    Runs of different lengths are not mixed: cylinder1's three-period runs measured a start-up
+    transient, and its ladder is the six-period one (README, 'Tank size'); cylinder2's is the
+    three-period one."""
+    for periods in sorted({r.get("periods") for r in rows if r["case"] == name and r.get("periods")}, reverse=True):
+        use = default_rows(rows, name, periods)
+        if len(use) >= 3:
+            return periods, use
+    return None, {}
 
 
 def convergence(rows):
     """Richardson extrapolation and GCI of Cd over the three finest default runs of each case
-    (wecpipe.convergence), with the finest run's per-period spread beside it; None for a case
-    with fewer than three. `finest` is the finest run's Cd, `uncertainty` the GCI band (or half
+    (wecpipe.convergence) of one duration (ladder_rows: the longest with three), with the finest
+    run's per-period spread beside it; None for a case with fewer than three. `finest` is the finest run's Cd, `uncertainty` the GCI band (or half
     the range where no order is measured) and the per-period spread added in quadrature: what a
     run at that resolution gives, and how far from the limit it may be. The Cd wecpipe
     recommends weighs these rows with the other tank's ladder (README, 'Axisymmetric mode')."""
     from wecpipe.convergence import richardson
     out = {}
     for name in REFERENCE:
-        use = default_rows(rows, name)
-        if len(use) < 3:
+        periods, use = ladder_rows(rows, name)
+        if not use:
             out[name] = None
             continue
         est = richardson([use[n]["dp"] for n in use], [use[n]["drag_coefficient"] for n in use])
         fine = next(r for r in use.values() if r["dp"] == est.spacings[0])
         spread = fine["spread"]["drag_coefficient"]
-        out[name] = {"d_over_dp": [fine["d_over_dp"] * est.spacings[0] / h for h in est.spacings],
+        out[name] = {"periods": periods, "d_over_dp": [fine["d_over_dp"] * est.spacings[0] / h for h in est.spacings],
                      "drag_coefficient": list(est.values), "monotonic": est.monotonic, "order": est.order,
                      "extrapolated": est.extrapolated, "gci": est.gci, "band": est.band,
                      "finest_spread": spread, "finest": est.values[0],
@@ -268,7 +282,7 @@ def main():
         how = (f"order {e['order']:.2f}, dp -> 0: {e['extrapolated']:.3g}, GCI {100 * e['gci']:.1f} %"
                if e["order"] is not None else ("oscillatory" if not e["monotonic"] else "not converging")
                + ": no order, half the range")
-        print(f"{c}: Cd = {cds} at D/dp = {d} ({how}); finest run Cd = {e['finest']:.3g} +- "
+        print(f"{c}: Cd = {cds} at D/dp = {d}, {e['periods']} periods ({how}); finest run Cd = {e['finest']:.3g} +- "
               f"{e['uncertainty']:.2g} (discretisation {e['band']:.2g}, per-period spread {e['finest_spread']:.2g}; "
               f"paper SPH {REFERENCE[c]['sph']}, experiment/reference {REFERENCE[c]['experiment']})")
     for c, e in costs(rows).items():

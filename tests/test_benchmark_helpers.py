@@ -62,3 +62,33 @@ def test_a_corrupt_json_is_refused_not_overwritten(tmp_path, monkeypatch):
         _common.update("t", lambda old: {"runs": _common.merge_rows(old.get("runs", []), [{"i": 2}], lambda r: r["i"])})
     assert (tmp_path / "t.json").read_text() == bad
     assert _common.read("missing") == {}
+
+
+def _ladder_row(case, d_over_dp, periods, cd, **kw):
+    import ladder_axisymmetric as lad
+    tank = lad.case_tank(case)
+    row = {"case": case, "d_over_dp": d_over_dp, "dp": 0.5 / d_over_dp, "periods": periods, "status": "ok",
+           "axi_momentum": "ring", "coefsound": 15.0, "body_refine": 2, "tank_wavelengths": tank[0],
+           "damping_wavelengths": tank[1], "drag_coefficient": cd, "spread": {"drag_coefficient": 0.01}}
+    row.update(kw)
+    return row
+
+
+def test_ladder_convergence_reads_the_longest_ladder_with_three_resolutions():
+    # cylinder1's ladder is its six-period one (its three-period runs measured a start-up
+    # transient); convergence() used to read only three-period rows, so the six-period D/dp = 28,
+    # 50, 100 runs gave no estimate. Runs of different lengths must not be mixed: with only two
+    # six-period resolutions the three-period ladder is read. The Cd values are built to converge
+    # at order 2 in dp (1.2 + 20 dp^2 at D/dp 25, 50, 100 with D = 0.5 m), so the extrapolation
+    # must return 1.2 to roundoff (1e-9) and the order 2 (1e-6).
+    import ladder_axisymmetric as lad
+    cd = lambda n: 1.2 + 20.0 * (0.5 / n) ** 2
+    three = [_ladder_row("cylinder1", n, 3, 9.0 + n) for n in (28.0, 50.0, 60.0)]
+    six = [_ladder_row("cylinder1", n, 6, cd(n)) for n in (25.0, 50.0)]
+    other_tank = _ladder_row("cylinder1", 100.0, 6, 5.0, tank_wavelengths=1.0, damping_wavelengths=0.5)
+    e = lad.convergence(three + six + [other_tank])["cylinder1"]
+    assert e["periods"] == 3 and sorted(e["drag_coefficient"]) == [37.0, 59.0, 69.0]
+    e = lad.convergence(three + six + [other_tank, _ladder_row("cylinder1", 100.0, 6, cd(100.0))])["cylinder1"]
+    assert e["periods"] == 6 and e["d_over_dp"] == pytest.approx([100.0, 50.0, 25.0])
+    assert e["order"] == pytest.approx(2.0, abs=1e-6) and e["extrapolated"] == pytest.approx(1.2, abs=1e-9)
+    assert lad.convergence(six)["cylinder1"] is None and lad.ladder_rows(six, "cylinder1") == (None, {})
