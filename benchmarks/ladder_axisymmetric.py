@@ -183,10 +183,11 @@ def ladder_rows(rows, name):
 def convergence(rows):
     """Richardson extrapolation and GCI of Cd over the three finest default runs of each case
     (wecpipe.convergence) of one duration (ladder_rows: the longest with three), with the finest
-    run's per-period spread beside it; None for a case with fewer than three. `finest` is the finest run's Cd, `uncertainty` the GCI band (or half
-    the range where no order is measured) and the per-period spread added in quadrature: what a
-    run at that resolution gives, and how far from the limit it may be. The Cd wecpipe
-    recommends weighs these rows with the other tank's ladder (README, 'Axisymmetric mode')."""
+    run's per-period spread beside it; None for a case with fewer than three. `finest` is the
+    finest run's Cd, `uncertainty` the GCI band (or half the range where no order is measured)
+    and the per-period spread added in quadrature: what a run at that resolution gives, and how
+    far from the limit it may be. The Cd wecpipe recommends weighs these rows with the other
+    tank's ladder (README, 'Axisymmetric mode')."""
     from wecpipe.convergence import richardson
     out = {}
     for name in REFERENCE:
