@@ -158,7 +158,7 @@ def costs(rows, target=50):
     return {c: extrapolate([q for q in rows if q["case"] == c], target) for c in REFERENCE}
 
 
-def default_rows(rows, name, periods=3):
+def default_rows(rows, name, periods):
     """The finished runs of case `name` over `periods` periods with the default form, sound speed
     and body lattice, the latest at each D/dp (timing does not matter here, so shared-CPU rows
     count)."""
