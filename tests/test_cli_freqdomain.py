@@ -1,5 +1,8 @@
 """CLI: rao, power-sweep, bem, timeseries as a user runs them (CliRunner), JSON contract, errors."""
 import json
+import os
+import subprocess
+import sys
 
 import h5py
 import numpy as np
@@ -122,3 +125,24 @@ def test_bad_input_one_line_exit_2(case_file, tmp_path, args, match):
     assert len(r.stderr.strip().splitlines()) == 1
     assert "Traceback" not in r.output
     assert not out.exists()    # nothing half-written
+
+
+def test_json_stdout_is_clean_when_bem_is_solved(tmp_path):
+    """`--json` prints one JSON object and nothing else on stdout, also in the process that solves
+    the BEM. Capytaine's import gives the root logger a handler that prints to stdout, and its
+    progress bar (-v) prints there too: on a new machine, or with a cold cache, a mesh warning
+    landed in front of the JSON and broke every script that reads it. The coarse cylinder's
+    0.05 m panels are too coarse by Capytaine's own rule (largest panel radius <= wavelength / 8)
+    at its top frequency, 16 rad/s (deep-water wavelength 2 pi g / omega^2 = 0.24 m), so a
+    warning is sure to be logged; a fresh process and an empty cache make the solve happen here,
+    not in the session's fixtures."""
+    case = tmp_path / "coarse_cylinder.toml"
+    case.write_text(COARSE_CYLINDER)
+    env = dict(os.environ, WECPIPE_CACHE=str(tmp_path / "cold_cache"))
+    p = subprocess.run([sys.executable, "-m", "wecpipe.cli", "bem", str(case), "--json", "-v"],
+                       capture_output=True, text=True, env=env, timeout=600)
+    assert p.returncode == 0, p.stderr
+    d = json.loads(p.stdout)   # strict: a stray line before or after the object fails here
+    assert d["case"] == "coarse_cylinder" and len(d["omega"]) == 30
+    # the warning was logged, through wecpipe's stderr handler
+    assert "WARNING (capytaine" in p.stderr

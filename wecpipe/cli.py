@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import functools
 import json
+import logging
 import sys
 from pathlib import Path
 
@@ -34,6 +35,36 @@ class _Group(click.Group):
             ctx.exit(130)
 
 
+class _StderrHandler(logging.StreamHandler):
+    """A log handler that writes to the sys.stderr of the moment (click's test runner swaps it)."""
+
+    def __init__(self):
+        super().__init__(sys.stderr)
+
+    @property
+    def stream(self):
+        return sys.stderr
+
+    @stream.setter
+    def stream(self, _value):
+        pass
+
+
+def _log_to_stderr():
+    """Keep stdout for --json alone: other libraries' log records go to stderr, warnings and up.
+
+    Capytaine's import puts a handler on the root logger that prints to stdout when the root has
+    none, so a BEM solve's mesh warning, or matplotlib's note that it is building its font cache
+    on a new machine, landed in front of the JSON object. With a root handler of ours in place
+    first, Capytaine leaves the root alone. A process that set up its own logging keeps it."""
+    root = logging.getLogger()
+    if not root.handlers:
+        handler = _StderrHandler()
+        handler.setFormatter(logging.Formatter("%(levelname)s (%(name)s): %(message)s"))
+        root.addHandler(handler)
+        root.setLevel(logging.WARNING)
+
+
 @click.group(cls=_Group, context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(package_name="wecpipe")
 def cli():
@@ -41,6 +72,7 @@ def cli():
 
     Example: wecpipe power-sweep cases/cylinder2.toml --pto linear --out results/cyl2
     """
+    _log_to_stderr()
 
 
 def case_argument(f):

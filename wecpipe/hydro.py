@@ -11,11 +11,14 @@ out. Excitation is per unit wave amplitude (eta_hat = 1 m).
 """
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import json
+import logging
 import math
 import os
 import re
+import sys
 import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -155,7 +158,10 @@ def solve_bem(case: Case, *, progress=None):
     """Solve radiation and diffraction with Capytaine. Returns the assembled
     Capytaine dataset (exp(-i omega t) convention, as Capytaine writes it)."""
     import capytaine as cpt
-    cpt.set_logging("WARNING")
+    # Capytaine's INFO lines are progress chatter; its warnings (mesh too coarse for the highest
+    # frequencies) stay. Not cpt.set_logging: that replaces the root logger's handlers with one
+    # that prints to stdout, where the CLI's --json goes (cli._log_to_stderr).
+    logging.getLogger("capytaine").setLevel(logging.WARNING)
     mesh, lid = body_mesh(case)
     b = case.body
     zc = -0.5 * b.draft if b.shape == "cylinder" else -3.0 / 8.0 * b.radius
@@ -168,7 +174,10 @@ def solve_bem(case: Case, *, progress=None):
         problems.append(cpt.RadiationProblem(body=body, omega=float(w), radiating_dof="Heave", **kw))
         problems.append(cpt.DiffractionProblem(body=body, omega=float(w), wave_direction=0.0, **kw))
     solver = cpt.BEMSolver()
-    results = solver.solve_all(problems, progress_bar=bool(progress))
+    # Capytaine's progress bar prints to sys.stdout; progress belongs on stderr (stdout carries
+    # the CLI's --json)
+    with contextlib.redirect_stdout(sys.stderr):
+        results = solver.solve_all(problems, progress_bar=bool(progress))
     ds = cpt.assemble_dataset(results)
     ds.attrs["wecpipe_case"] = case.name
     ds.attrs["wecpipe_panels"] = int(mesh.nb_faces)
