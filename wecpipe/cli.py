@@ -54,8 +54,8 @@ def _log_to_stderr():
     """Keep stdout for --json alone: other libraries' log records go to stderr, warnings and up.
 
     Capytaine's import puts a handler on the root logger that prints to stdout when the root has
-    none, so a BEM solve's mesh warning, or matplotlib's note that it is building its font cache
-    on a new machine, landed in front of the JSON object. With a root handler of ours in place
+    none, so a BEM solve's mesh warning landed in front of the JSON object (as would any other
+    library's warning, matplotlib's on a new machine, say). With a root handler of ours in place
     first, Capytaine leaves the root alone. A process that set up its own logging keeps it."""
     root = logging.getLogger()
     if not root.handlers:
