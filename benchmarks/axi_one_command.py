@@ -20,8 +20,8 @@ coefsound 15 rows of the same body, D/dp and number of periods. --read takes a f
 whole-command wall time, e.g. from /usr/bin/time; without it the row carries the SPH run's own
 wall time only). The command resumes from its checkpoint when stopped, so a row whose run was
 continued is marked `resumed` and its wall time is not a timing. Run alone (OpenMP threads
-spin). Writes benchmarks/axi_one_command.json (rows keyed by case, D/dp, coefsound and tank; a
-rerun replaces its row).
+spin). Writes benchmarks/axi_one_command.json (rows keyed by case, D/dp, coefsound, tank and
+the --set amplitude, if any; a rerun replaces its row).
 """
 from __future__ import annotations
 
@@ -138,7 +138,10 @@ def main():
         if ref:
             print(f"  ladder at coefsound 15, {label}: Cd = {ref['drag_coefficient']:.3f} "
                   f"(difference {cd - ref['drag_coefficient']:+.3f})")
-    key = lambda r: (r["case"], r["d_over_dp"], r["coefsound"], r["tank_wavelengths"], r["damping_wavelengths"])
+    # a run with another amplitude (--set amplitude=..., to measure the scatter between runs) is a
+    # row of its own
+    key = lambda r: (r["case"], r["d_over_dp"], r["coefsound"], r["tank_wavelengths"], r["damping_wavelengths"],
+                     r.get("set", {}).get("amplitude"))
     update(NAME, lambda old: {"runs": merge_rows(old.get("runs", []), [row], key)})
 
 
