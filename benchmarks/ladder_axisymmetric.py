@@ -66,7 +66,7 @@ def same_tank(row):
     return (row.get("tank_wavelengths", 1.0), row.get("damping_wavelengths", 0.5)) == case_tank(row["case"])
 
 
-def from_cli(name, case, d_over_dp, periods, body_refine, out):
+def from_cli(name, case, d_over_dp, periods, body_refine, out, checkpoint_every=None):
     """The viscous run of the case's own settings as the user's command, which checkpoints and
     resumes (and reads back a run finished earlier in `out`):
         wecpipe forced-heave cases/NAME.toml --axisymmetric --d-over-dp N --periods P --body-refine K --json --out OUT
@@ -79,6 +79,8 @@ def from_cli(name, case, d_over_dp, periods, body_refine, out):
            "alpha": fh.alpha, "amplitude": fh.amplitude,
            "tank_wavelengths": fh.tank_wavelengths, "damping_wavelengths": fh.damping_wavelengths,
            "period": fh.period, "command": " ".join(["wecpipe"] + [str(a) for a in cmd]).replace(str(ROOT) + "/", "")}
+    if checkpoint_every is not None:   # how often the state is saved, not what is computed: not in the row's command
+        cmd += ["--checkpoint-every", f"{checkpoint_every:g}"]
     try:
         d = cli_json(cmd)
     except CliFailed as exc:
@@ -93,7 +95,8 @@ def from_cli(name, case, d_over_dp, periods, body_refine, out):
     return row
 
 
-def one(name, d_over_dp, periods, alpha=None, form="ring", coefsound=None, body_refine=None, cli_out=None):
+def one(name, d_over_dp, periods, alpha=None, form="ring", coefsound=None, body_refine=None, cli_out=None,
+        checkpoint_every=None):
     """One axisymmetric forced-heave run of case `name`: alpha (default: the case's) > 0 takes
     B33 from BEM for Cd; alpha = 0 is the inviscid run, whose A33 and B33 are compared with BEM.
     With cli_out, a run of the case's own alpha, form and sound speed goes through the CLI
@@ -103,7 +106,8 @@ def one(name, d_over_dp, periods, alpha=None, form="ring", coefsound=None, body_
     case = load_case(ROOT / "cases" / f"{name}.toml")
     if (cli_out is not None and alpha is None and form == case.forced_heave.axi_momentum
             and coefsound in (None, case.forced_heave.coefsound)):
-        return from_cli(name, case, d_over_dp, periods, body_refine or case.forced_heave.body_refine, cli_out)
+        return from_cli(name, case, d_over_dp, periods, body_refine or case.forced_heave.body_refine, cli_out,
+                        checkpoint_every)
     fh = dataclasses.replace(case.forced_heave, axi_momentum=form)
     if coefsound is not None:
         fh = dataclasses.replace(fh, coefsound=coefsound)
@@ -250,6 +254,9 @@ def main():
     ap.add_argument("--cli-out", type=lambda d: str(Path(d).resolve()), default=str(ROOT / "results" / "ladder_axi"),
                     help="folder of the CLI runs (the default form and sound speed run as the user's command, "
                          "which checkpoints and resumes; a run finished there is read back)")
+    ap.add_argument("--checkpoint-every", type=float, default=None, metavar="SECONDS",
+                    help="wall time between the CLI runs' checkpoints (wecpipe forced-heave --checkpoint-every; "
+                         "default 600)")
     ap.add_argument("--shared-cpu", action="store_true",
                     help="the run shares the CPU with another job: its wall time is kept, marked, and "
                          "left out of the cost extrapolation")
@@ -263,7 +270,7 @@ def main():
             if (name, n, args.periods, args.form, args.coefsound, args.body_refine, *case_tank(name)) in done:
                 continue
             r = one(name, n, args.periods, form=args.form, coefsound=args.coefsound, body_refine=args.body_refine,
-                    cli_out=args.cli_out)
+                    cli_out=args.cli_out, checkpoint_every=args.checkpoint_every)
             if args.shared_cpu:
                 r["shared_cpu"] = True
             mine.append(r)

@@ -257,6 +257,30 @@ def test_forced_heave_command_continues_after_ctrl_c(tmp_path, monkeypatch):
     assert b["steps"] == a["steps"]
 
 
+def test_checkpoint_every_option_reaches_the_run_and_is_checked(tmp_path, monkeypatch):
+    # --checkpoint-every sets the wall time between checkpoints (600 s without it); a value
+    # below a second (or not a number) is refused in one line, exit 2, before anything is written
+    from wecpipe import forced_cli
+    args = ["forced-heave", str(section(tmp_path, periods=2, analysis=1)), "--dim", "2", "--inviscid", "--json"]
+    for bad in ("0", "0.5", "-60", "nan"):
+        r = CliRunner().invoke(cli, args + ["--out", str(tmp_path / "bad"), "--checkpoint-every", bad])
+        assert r.exit_code == 2, (bad, r.output)
+        assert "--checkpoint-every" in r.stderr and ">= 1" in r.stderr and "Traceback" not in r.output
+        assert len(r.stderr.strip().splitlines()) == 1
+        assert not (tmp_path / "bad").exists()
+    seen, real = [], forced.run
+
+    def spy(*a, **k):
+        seen.append(k["checkpoint_every"])
+        return real(*a, **k)
+    monkeypatch.setattr(forced, "run", spy)
+    r = CliRunner().invoke(cli, args + ["--out", str(tmp_path / "a"), "--checkpoint-every", "90"])
+    assert r.exit_code == 0, r.output
+    r = CliRunner().invoke(cli, args + ["--out", str(tmp_path / "b")])
+    assert r.exit_code == 0, r.output
+    assert seen == [90.0, forced_cli.CHECKPOINT_EVERY]
+
+
 @pytest.mark.slow
 def test_quarter_tank_matches_full_tank_3d():
     # the same lattice run as a quarter (two symmetry planes, mirror particles) and as the full

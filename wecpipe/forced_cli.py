@@ -150,7 +150,7 @@ def _cached_run(path, key):
         return None
 
 
-def _one_run(case, fs, alpha, periods, out, tag, as_json, verbose):
+def _one_run(case, fs, alpha, periods, out, tag, as_json, verbose, checkpoint_every=None):
     """Run (or read back) one SPH forced-heave run; returns (series dict, from_cache)."""
     key = _run_key(case, fs, alpha, periods)
     path = out / f"{case.name}_fh_{tag}.h5" if out else None
@@ -180,7 +180,7 @@ def _one_run(case, fs, alpha, periods, out, tag, as_json, verbose):
     saver = (lambda st: _save_checkpoint(ckpt, key, st)) if ckpt is not None else None
     try:
         r = forced.run(fs_run, periods, progress=progress, resume=resume, checkpoint=saver,
-                       checkpoint_every=CHECKPOINT_EVERY)
+                       checkpoint_every=CHECKPOINT_EVERY if checkpoint_every is None else checkpoint_every)
     except RuntimeError as exc:
         click.echo("", err=True)
         kept = f"; the last checkpoint stays in {ckpt}" if ckpt is not None and ckpt.exists() else ""
@@ -249,7 +249,7 @@ def _radiation_share(case, fs, b33_bem):
 
 
 def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33_source, n_periods, boundary,
-            body_refine=None, remesh=None,
+            body_refine=None, remesh=None, checkpoint_every=None,
             quarter, dim, dp_sweep, d_over_dp_sweep, bem_file, out, as_json, verbose):
     case = load_case(case_path)
     fh = case.forced_heave
@@ -258,6 +258,8 @@ def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33
     dim = dim if dim == "axi" else int(dim)
     if dp is not None and d_over_dp is not None:
         raise InputError("--dp and --d-over-dp: give one of them, not both")
+    if checkpoint_every is not None and not (math.isfinite(checkpoint_every) and checkpoint_every >= 1.0):
+        raise InputError(f"--checkpoint-every = {checkpoint_every:g}: must be a number of seconds >= 1")
     if remesh and dim != "axi":
         raise InputError(f"--remesh with --dim {dim}: splitting and merging of rings is for --axisymmetric only "
                          "(2D and 3D particles keep their area)")
@@ -356,14 +358,16 @@ def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33
         if fs.remesh:
             tag += "_remesh"
         main_tag = tag + ("_inviscid" if visc_alpha == 0 else f"_alpha{visc_alpha:g}")
-        series, snap, path = _one_run(case, fs, visc_alpha, periods, out, main_tag, as_json, verbose)
+        series, snap, path = _one_run(case, fs, visc_alpha, periods, out, main_tag, as_json, verbose,
+                                      checkpoint_every)
         b33_for_cd = None
         inv_series = None
         if visc_alpha > 0:
             if b33_source == "bem":
                 b33_for_cd = b33_bem
             else:
-                inv_series, _, inv_path = _one_run(case, fs, 0.0, periods, out, tag + "_inviscid", as_json, verbose)
+                inv_series, _, inv_path = _one_run(case, fs, 0.0, periods, out, tag + "_inviscid", as_json, verbose,
+                                                      checkpoint_every)
                 fit_inv, co_inv = _analyse(case, fs, inv_series, n_analysis, None)
                 b33_for_cd = co_inv.radiation_damping
                 if out:
