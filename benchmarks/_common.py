@@ -92,7 +92,8 @@ def cli_json(args, capture_stderr=False):
     return the JSON object of its last non-empty stdout line: with --json the CLI prints that
     object last; anything printed before it is shown, not parsed. Progress on stderr passes
     through to the terminal unless capture_stderr. A non-zero exit raises CliFailed with the last
-    line the command wrote to stderr (its error message)."""
+    line the command wrote to stderr (its error message); a command killed by a signal or
+    interrupted (exit 130) raises KeyboardInterrupt, so the caller records nothing for it."""
     import threading
     args = [str(a) for a in args]
     print("$ wecpipe " + " ".join(args), flush=True)
@@ -108,7 +109,13 @@ def cli_json(args, capture_stderr=False):
             sys.stderr.flush()
         tail = (tail + chunk)[-4000:]
     reader.join()
-    if p.wait() != 0:
+    if p.wait() < 0 or p.returncode == 130:
+        # killed by a signal (a machine stopped, a kill -9) or stopped by Ctrl-C / SIGTERM (130,
+        # its state in its checkpoint): not a failed run, so no row is to record it; a row
+        # with an error status would have marked the point as done and kept a rerun from it
+        how = f"signal {-p.returncode}" if p.returncode < 0 else "interrupted"
+        raise KeyboardInterrupt(f"wecpipe {args[0]} stopped ({how}); the same command continues it")
+    if p.returncode != 0:
         err = [ln for ln in tail.replace("\r", "\n").splitlines() if ln.strip()]
         raise CliFailed(err[-1].strip() if err else f"exit status {p.returncode}")
     lines = [ln for ln in "".join(out).splitlines() if ln.strip()]

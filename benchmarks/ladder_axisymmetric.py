@@ -262,8 +262,9 @@ def main():
                          "left out of the cost extrapolation")
     args = ap.parse_args()
     rows, mine = load_rows(), []
+    # a point is done when it has a finished run; one whose run failed is tried again
     done = {(r["case"], r["d_over_dp"], r["periods"], r["axi_momentum"], r["coefsound"], r["body_refine"],
-             r["tank_wavelengths"], r["damping_wavelengths"]) for r in rows}
+             r["tank_wavelengths"], r["damping_wavelengths"]) for r in rows if r["status"] == "ok"}
     for spec in args.points:
         name, ns = spec.split(":")
         for n in (float(v) for v in ns.split(",")):

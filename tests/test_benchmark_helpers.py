@@ -92,3 +92,21 @@ def test_ladder_convergence_reads_the_longest_ladder_with_three_resolutions():
     assert e["periods"] == 6 and e["d_over_dp"] == pytest.approx([100.0, 50.0, 25.0])
     assert e["order"] == pytest.approx(2.0, abs=1e-6) and e["extrapolated"] == pytest.approx(1.2, abs=1e-9)
     assert lad.convergence(six)["cylinder1"] is None and lad.ladder_rows(six, "cylinder1") == (None, {})
+
+
+@pytest.mark.skipif(sys.platform == "win32", reason="POSIX signals")
+@pytest.mark.parametrize("body, raised", [("kill -KILL $$", KeyboardInterrupt), ("exit 130", KeyboardInterrupt),
+                                          ("echo 'Error: dp = 0: must be > 0' >&2; exit 2", _common.CliFailed)])
+def test_cli_json_tells_a_stopped_command_from_a_failed_one(tmp_path, monkeypatch, body, raised):
+    # A benchmark records a failed command as a row with its error, which marks the point done;
+    # a command stopped by a signal (the machine's end, kill -9) or by Ctrl-C (exit 130, its
+    # state in a checkpoint) has not failed and must leave no row: cli_json raises
+    # KeyboardInterrupt for it. A stand-in interpreter (a shell script) plays the command.
+    fake = tmp_path / "python"
+    fake.write_text(f"#!/bin/sh\n{body}\n")
+    fake.chmod(0o755)
+    monkeypatch.setattr(_common.sys, "executable", str(fake))
+    with pytest.raises(raised) as info:
+        _common.cli_json(["forced-heave", "case.toml"], capture_stderr=True)
+    if raised is _common.CliFailed:
+        assert str(info.value) == "Error: dp = 0: must be > 0"
