@@ -259,7 +259,8 @@ def test_forced_heave_command_continues_after_ctrl_c(tmp_path, monkeypatch):
 
 def test_checkpoint_every_option_reaches_the_run_and_is_checked(tmp_path, monkeypatch):
     # --checkpoint-every sets the wall time between checkpoints (600 s without it); a value
-    # below a second (or not a number) is refused in one line, exit 2, before anything is written
+    # below a second (or not a number), or the option without --out (where no state is saved),
+    # is refused in one line, exit 2, before anything is written
     from wecpipe import forced_cli
     args = ["forced-heave", str(section(tmp_path, periods=2, analysis=1)), "--dim", "2", "--inviscid", "--json"]
     for bad in ("0", "0.5", "-60", "nan"):
@@ -268,6 +269,8 @@ def test_checkpoint_every_option_reaches_the_run_and_is_checked(tmp_path, monkey
         assert "--checkpoint-every" in r.stderr and ">= 1" in r.stderr and "Traceback" not in r.output
         assert len(r.stderr.strip().splitlines()) == 1
         assert not (tmp_path / "bad").exists()
+    r = CliRunner().invoke(cli, args + ["--checkpoint-every", "60"])   # no --out: no state would be saved
+    assert r.exit_code == 2 and "without --out" in r.stderr and "Traceback" not in r.output
     seen, real = [], forced.run
 
     def spy(*a, **k):

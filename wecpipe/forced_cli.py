@@ -260,6 +260,9 @@ def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33
         raise InputError("--dp and --d-over-dp: give one of them, not both")
     if checkpoint_every is not None and not (math.isfinite(checkpoint_every) and checkpoint_every >= 1.0):
         raise InputError(f"--checkpoint-every = {checkpoint_every:g}: must be a number of seconds >= 1")
+    if checkpoint_every is not None and out is None:
+        raise InputError(f"--checkpoint-every = {checkpoint_every:g} without --out: a run saves its state only "
+                         "in its output folder; add --out DIR")
     if remesh and dim != "axi":
         raise InputError(f"--remesh with --dim {dim}: splitting and merging of rings is for --axisymmetric only "
                          "(2D and 3D particles keep their area)")
