@@ -4,7 +4,7 @@ Each SPH run is written to its own HDF5 file when it finishes (atomically); a
 repeated command (a sweep interrupted by Ctrl-C, say) reads the finished runs
 back instead of repeating them, keyed by the case hash and the run settings.
 A run in progress saves its state to a checkpoint file beside it (OUT/.NAME.checkpoint.h5,
-atomically, every CHECKPOINT_EVERY seconds and on Ctrl-C); the repeated command
+atomically, every CHECKPOINT_EVERY seconds or --checkpoint-every, and on Ctrl-C); the repeated command
 continues an unfinished run from there. The checkpoint goes once the run's file is written.
 """
 from __future__ import annotations
