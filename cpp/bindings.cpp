@@ -167,7 +167,7 @@ PYBIND11_MODULE(_core, m) {
             d["acc_single"] = arr(r[2]); d["drho_single"] = arr(r[3]);
             d["kind"] = arr(s.kind);
             return d;
-        }, "fluid rates in double and with the pair terms in float (issue 3 precision study)")
+        }, "fluid rates in double and with the pair terms in float (benchmarks/bench_precision.py)")
         .def("area_monitor", &Simulation::area_monitor,
              "axisymmetric: fluid particle area V/dp^2 as (min, max, count outside [0.5, 2])")
         .def("last_acceleration", [](const Simulation& s) { auto v = s.last_acceleration(); return arr(v); })
