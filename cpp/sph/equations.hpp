@@ -23,6 +23,12 @@ inline T viscosity_mu(T h, T vr, T inv_r2e) {
     return h * vr * inv_r2e;
 }
 
+// The same where no other term of the pair shares 1 / (r^2 + eta^2) (the boundary pairs).
+template <class T>
+inline T viscosity_mu(T h, T vr, T r2, T eta2) {
+    return h * vr / (r2 + eta2);
+}
+
 // [SPH-3] Pi_ab = -alpha_ab c0 mu_ab / rhobar for approaching pairs (vr < 0), 0 otherwise,
 // written as avc mu_ab / (rho_a + rho_b) with avc = -2 c0 alpha_ab (Monaghan 1992).
 template <class T>

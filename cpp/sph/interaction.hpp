@@ -108,7 +108,18 @@ protected:
         const std::size_t nn = static_cast<std::size_t>(n);
         double* hs = half_sums_.data() + static_cast<std::size_t>(tid) * HALF_SUMS * nn;
         std::fill(hs, hs + HALF_SUMS * nn, 0.0);   // this thread's block: no other thread writes it
-        const bool mdbc = pc.mdbc;
+        const double h = pc.h, c0 = pc.c0, eta2 = pc.eta2, s2 = pc.s2, dif = pc.dif, hyd = pc.hyd, rho0 = pc.rho0;
+        const bool mdbc = pc.mdbc, wrap = pc.wrap;
+        const double axf = pc.axf, w_ring = pc.axi ? 1.0 : 0.0, w_area = pc.axi ? 0.0 : 1.0;
+        const double inv_h = pc.inv_h, fk_c = pc.fk_c, alpha_v = pc.alpha_v, axa = pc.axa, inv_2h = pc.inv_2h;
+        const double* xs = x.data();
+        const double* zs = z.data();
+        const double* rhos = rho.data();
+        const double* pms = pm_;
+        const double* irs = inv_rho_.data();
+        const double* prs = press_.data();
+        const double* pr2s = press_r2_.data();
+        const double* ixs = inv_x_.data();
         // one contiguous range per thread: in cell order most of b's ends fall in the thread's own
         // range (chunks of 64 dealt round-robin measured slower on two threads), and which
         // thread sums which pair is fixed by the thread count, so a run repeats bitwise on as
@@ -122,88 +133,76 @@ protected:
             if (reuse) {
                 fe = lists_.fluid(a); nfl = static_cast<std::size_t>(lists_.nf[a]);
             } else {
-                fl.clear(); bl.clear();
-                gather_pairs(a, !fluid_a, cut, margin, fl, bl);
-                if (fluid_a) {
-                    std::size_t k2 = 0;
-                    for (std::size_t k = 0; k < fl.n; ++k) {
-                        const std::int64_t e = fl.e[k], b = e & INDEX_MASK;
-                        if (b > a || (b == a && (e & (MIRROR_X | MIRROR_Y)))) fl.e[k2++] = e;
-                    }
-                    fl.n = k2;
-                }
-                if (store) lists_.put(tid, a, fl, bl);
+                gather_half_list(a, fluid_a, store, cut, margin, tid, fl, bl);
                 fe = fl.e.data(); nfl = fl.n;
             }
             if (!fluid_a) continue;
-            half_pairs_of(a, fe, nfl, pc, hs);
+            const double xa = x[a], ya = y[a], za = z[a], vxa = vx[a], vya = vy[a], vza = vz[a];
+            const double rhoa = rho[a], pa = press_[a], pa_r2 = press_r2_[a], inv_rhoa = inv_rho_[a];
+            const double inv_xa = ixs[a], ma = pms[a];
+            double ar = 0, ax = 0, ay = 0, az = 0, qa = 0, qz = 0, vm = 0;
+            bool big = false;
+            for (std::size_t k = 0; k < nfl; ++k) {
+                const PairTerms q = pair_terms(xa, ya, za, vxa, vya, vza, fe[k], wrap, inv_h, fk_c);
+                const std::int64_t b = q.b;
+                const double dx = q.dx, dy = q.dy, dz = q.dz, r2 = q.r2, sx = q.sx, sy = q.sy, fk = q.fk, vr = q.vr;
+                const double mb = pms[b], rhob = rhos[b];
+                const double inv_r2e = 1.0 / (r2 + eta2);
+                const double mu = viscosity_mu(h, vr, inv_r2e);   // the same from b
+                const double xh = hyd * dz;
+                big = big || std::fabs(xh) > 0.05;
+                const double kd = diffusion_factor(dif, r2, fk, inv_r2e);   // symmetric
+                ar += continuity_pair(mb, vr, fk, kd, rhob - rhoa - hydrostatic_series(xh, rho0), mb * irs[b]);
+                const double vmab = r2 < s2 ? std::fabs(mu) : 0.0;
+                vm = std::max(vm, vmab);
+                const double rmin = std::min(xa, xs[b]);
+                const double avc_ab = -2.0 * c0 * wec::sph::pair_alpha(alpha_v, axa, inv_2h, rmin);
+                const double pib = viscosity_pi(vr, mu, avc_ab, rhoa + rhob);
+                const double area = area_pressure(pa, prs[b], inv_rhoa, irs[b]);
+                const double sca = momentum_pair(mb, ring_pressure(pa_r2, pr2s[b], sx * xs[b], inv_xa), area, w_ring, w_area, pib, fk);
+                ax += sca * dx; ay += sca * dy; az += sca * dz;
+                qa -= hoop_pair(axf, mb, dx, dx, fk);
+                qz -= hoop_pair(axf, mb, dx, dz, fk);
+                if (b == a) continue;   // a's own image: a's end only
+                const double scb = momentum_pair(ma, ring_pressure(pr2s[b], pa_r2, sx * xa, ixs[b]), area, w_ring, w_area, pib, fk);
+                double* cb = hs + HALF_SUMS * b;
+                cb[0] += continuity_pair(ma, vr, fk, kd, rhoa - rhob - hydrostatic_series(-xh, rho0), ma * inv_rhoa);
+                cb[1] -= scb * sx * dx; cb[2] -= scb * sy * dy; cb[3] -= scb * dz;
+                cb[4] -= hoop_pair(axf, ma, dx, dx, fk);
+                cb[5] -= hoop_pair(axf, ma * sx, dx, dz, fk);   // sx = +-1: exact either way
+                cb[6] = std::max(cb[6], vmab);
+            }
+            if (big) {
+                // |x| > 0.05: the exact rho^H_ab in place of the series, at both ends (as interact's gather form)
+                for (std::size_t k = 0; k < nfl; ++k) {
+                    std::int64_t b;
+                    double dx, dy, dz, r2, sx, sy;
+                    pair_geometry(xa, ya, za, fe[k], wrap, b, dx, dy, dz, r2, sx, sy);
+                    ar += exact_hydrostatic_fix(za, zs[b], r2, hyd, dif, inv_h, fk_c) * (pms[b] * irs[b]);
+                    if (b != a) hs[HALF_SUMS * b] += exact_hydrostatic_fix(zs[b], za, r2, hyd, dif, inv_h, fk_c) * (ma * inv_rhoa);
+                }
+            }
+            double* ca = hs + HALF_SUMS * a;
+            ca[0] += ar; ca[1] += ax; ca[2] += ay; ca[3] += az; ca[4] += qa; ca[5] += qz;
+            ca[6] = std::max(ca[6], vm);
         }
     }
 
-    // Fluid a's half-list pairs (half_pass): a's end summed in registers, b's into this
-    // thread's sums hs.
-    [[gnu::always_inline]] void half_pairs_of(std::int64_t a, const std::int64_t* fe, std::size_t nfl, const PairConsts& pc,
-                                              double* hs) {
-        const double h = pc.h, c0 = pc.c0, eta2 = pc.eta2, s2 = pc.s2, dif = pc.dif, hyd = pc.hyd, rho0 = pc.rho0;
-        const bool wrap = pc.wrap;
-        const double axf = pc.axf, w_ring = pc.axi ? 1.0 : 0.0, w_area = pc.axi ? 0.0 : 1.0;
-        const double inv_h = pc.inv_h, fk_c = pc.fk_c, alpha_v = pc.alpha_v, axa = pc.axa, inv_2h = pc.inv_2h;
-        const double* xs = x.data();
-        const double* zs = z.data();
-        const double* rhos = rho.data();
-        const double* pms = pm_;
-        const double* irs = inv_rho_.data();
-        const double* prs = press_.data();
-        const double* pr2s = press_r2_.data();
-        const double* ixs = inv_x_.data();
-        const double xa = x[a], ya = y[a], za = z[a], vxa = vx[a], vya = vy[a], vza = vz[a];
-        const double rhoa = rho[a], pa = press_[a], pa_r2 = press_r2_[a], inv_rhoa = inv_rho_[a];
-        const double inv_xa = ixs[a], ma = pms[a];
-        double ar = 0, ax = 0, ay = 0, az = 0, qa = 0, qz = 0, vm = 0;
-        bool big = false;
-        for (std::size_t k = 0; k < nfl; ++k) {
-            const PairTerms q = pair_terms(xa, ya, za, vxa, vya, vza, fe[k], wrap, inv_h, fk_c);
-            const std::int64_t b = q.b;
-            const double dx = q.dx, dy = q.dy, dz = q.dz, r2 = q.r2, sx = q.sx, sy = q.sy, fk = q.fk, vr = q.vr;
-            const double mb = pms[b], rhob = rhos[b];
-            const double inv_r2e = 1.0 / (r2 + eta2);
-            const double mu = viscosity_mu(h, vr, inv_r2e);   // the same from b
-            const double xh = hyd * dz;
-            big = big || std::fabs(xh) > 0.05;
-            const double kd = diffusion_factor(dif, r2, fk, inv_r2e);   // symmetric
-            ar += continuity_pair(mb, vr, fk, kd, rhob - rhoa - hydrostatic_series(xh, rho0), mb * irs[b]);
-            const double vmab = r2 < s2 ? std::fabs(mu) : 0.0;
-            vm = std::max(vm, vmab);
-            const double rmin = std::min(xa, xs[b]);
-            const double avc_ab = -2.0 * c0 * wec::sph::pair_alpha(alpha_v, axa, inv_2h, rmin);
-            const double pib = viscosity_pi(vr, mu, avc_ab, rhoa + rhob);
-            const double area = area_pressure(pa, prs[b], inv_rhoa, irs[b]);
-            const double sca = momentum_pair(mb, ring_pressure(pa_r2, pr2s[b], sx * xs[b], inv_xa), area, w_ring, w_area, pib, fk);
-            ax += sca * dx; ay += sca * dy; az += sca * dz;
-            qa -= hoop_pair(axf, mb, dx, dx, fk);
-            qz -= hoop_pair(axf, mb, dx, dz, fk);
-            if (b == a) continue;   // a's own image: a's end only
-            const double scb = momentum_pair(ma, ring_pressure(pr2s[b], pa_r2, sx * xa, ixs[b]), area, w_ring, w_area, pib, fk);
-            double* cb = hs + HALF_SUMS * b;
-            cb[0] += continuity_pair(ma, vr, fk, kd, rhoa - rhob - hydrostatic_series(-xh, rho0), ma * inv_rhoa);
-            cb[1] -= scb * sx * dx; cb[2] -= scb * sy * dy; cb[3] -= scb * dz;
-            cb[4] -= hoop_pair(axf, ma, dx, dx, fk);
-            cb[5] -= hoop_pair(axf, ma * sx, dx, dz, fk);   // sx = +-1: exact either way
-            cb[6] = std::max(cb[6], vmab);
-        }
-        if (big) {
-            // |x| > 0.05: the exact rho^H_ab in place of the series, at both ends (as interact's gather form)
-            for (std::size_t k = 0; k < nfl; ++k) {
-                std::int64_t b;
-                double dx, dy, dz, r2, sx, sy;
-                pair_geometry(xa, ya, za, fe[k], wrap, b, dx, dy, dz, r2, sx, sy);
-                ar += exact_hydrostatic_fix(za, zs[b], r2, hyd, dif, inv_h, fk_c) * (pms[b] * irs[b]);
-                if (b != a) hs[HALF_SUMS * b] += exact_hydrostatic_fix(zs[b], za, r2, hyd, dif, inv_h, fk_c) * (ma * inv_rhoa);
+    // a's neighbours gathered into fl and bl; of a fluid a's fluid pairs only those with b > a
+    // (or a's own images) are kept, and the lists are stored when `store`.
+    void gather_half_list(std::int64_t a, bool fluid_a, bool store, double cut, double margin, int tid, PairList& fl,
+                          PairList& bl) {
+        fl.clear(); bl.clear();
+        gather_pairs(a, !fluid_a, cut, margin, fl, bl);
+        if (fluid_a) {
+            std::size_t k2 = 0;
+            for (std::size_t k = 0; k < fl.n; ++k) {
+                const std::int64_t e = fl.e[k], b = e & INDEX_MASK;
+                if (b > a || (b == a && (e & (MIRROR_X | MIRROR_Y)))) fl.e[k2++] = e;
             }
+            fl.n = k2;
         }
-        double* ca = hs + HALF_SUMS * a;
-        ca[0] += ar; ca[1] += ax; ca[2] += ay; ca[3] += az; ca[4] += qa; ca[5] += qz;
-        ca[6] = std::max(ca[6], vm);
+        if (store) lists_.put(tid, a, fl, bl);
     }
 
     // P, 1/rho, P/rho^2 and 1/r per particle, before the pair loops.
@@ -285,7 +284,7 @@ protected:
         for (std::size_t k = 0; k < nfl; ++k) {
             const PairTerms q = pair_terms(xa, ya, za, vxa, vya, vza, fe[k], pc.wrap, pc.inv_h, pc.fk_c);
             ar += mass_flux(pm_[q.b], q.vr, q.fk);
-            vmax = std::max(vmax, q.r2 < pc.s2 ? std::fabs(pc.h * q.vr / (q.r2 + pc.eta2)) : 0.0);
+            vmax = std::max(vmax, q.r2 < pc.s2 ? std::fabs(viscosity_mu(pc.h, q.vr, q.r2, pc.eta2)) : 0.0);
         }
         rates_.ax[a] = rates_.ay[a] = rates_.az[a] = 0.0;
         rates_.drho[a] = ar;
@@ -370,7 +369,7 @@ protected:
             const double xh = hyd * dz;
             const double drho = rhob - rhoa - hydrostatic_series(xh, rho0);
             FluidPair c;
-            c.ar = mass_flux(mb, vr, fk) + dif * drho * (-r2 * fk) * inv_r2e * (mb * irs[b]);
+            c.ar = continuity_pair(mb, vr, fk, diffusion_factor(dif, r2, fk, inv_r2e), drho, mb * irs[b]);
             c.vm = r2 < s2 ? std::fabs(mu) : 0.0;
             c.big = std::fabs(xh) > 0.05 ? 1.0 : 0.0;
             // |r_b|: an image has its particle's radius
@@ -429,7 +428,7 @@ protected:
             const double dx = q.dx, dy = q.dy, dz = q.dz, r2 = q.r2, sx = q.sx, sy = q.sy, fk = q.fk, vr = q.vr;
             const double mb = pm_[b], rhob = rho[b];
             ar += mass_flux(mb, vr, fk);
-            const double mu = h * vr / (r2 + eta2);
+            const double mu = viscosity_mu(h, vr, r2, eta2);
             vmax = std::max(vmax, r2 < s2 ? std::fabs(mu) : 0.0);
             const double alpha_ab = pair_alpha(pc.alpha_v, pc.axa, pc.inv_2h, std::min(xa, x[b]));
             const double pib = alpha_ab != 0.0 ? viscosity_pi(vr, mu, -2.0 * c0 * alpha_ab, rhoa + rhob) : 0.0;
