@@ -55,7 +55,22 @@ def test_simulate_writes_hdf5_vtk_and_gauges(tmp_path):
         snap = f["snapshots/00002"]
         assert snap.attrs["time"] >= 0.05 - 1e-9
         assert snap["vorticity"].shape == (len(snap["x"]), 3)
-    assert len(list((tmp_path / "o" / "vtk").glob("tiny_*.vtk"))) == 3
+    # the ParaView files: one binary VTU per snapshot, listed in time order by the PVD
+    # collection, each holding that snapshot's particles and fields
+    from wecpipe.particles_io import read_pvd
+    import meshio
+    entries = read_pvd(tmp_path / "o" / "vtk" / "tiny.pvd")
+    assert len(entries) == 3 and len(list((tmp_path / "o" / "vtk").glob("tiny_*.vtu"))) == 3
+    times = [t for t, _ in entries]
+    assert times == sorted(times) and times[0] == 0.0
+    mesh = meshio.read(entries[-1][1])
+    with h5py.File(tmp_path / "o" / "tiny.h5") as f:
+        snap = f["snapshots/00002"]
+        np.testing.assert_allclose(times[-1], snap.attrs["time"], rtol=1e-8)
+        np.testing.assert_array_equal(mesh.points[:, 2], snap["z"][:])
+        np.testing.assert_array_equal(mesh.point_data["rho"], snap["rho"][:])
+        np.testing.assert_array_equal(mesh.point_data["velocity"][:, 0], snap["vx"][:])
+        np.testing.assert_array_equal(mesh.point_data["id"], snap["id"][:])
 
 
 @pytest.mark.parametrize("name", ["hydrostatic2d", "dambreak2d", "dambreak3d"])

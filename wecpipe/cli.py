@@ -402,7 +402,7 @@ def timeseries(case, height, period, pto, b_pto, cd, n_periods, bem_file, out, a
 @cli.command()
 @click.argument("case", type=click.Path(dir_okay=False, path_type=Path))
 @click.option("--out", type=click.Path(file_okay=False, path_type=Path), required=True, help="Output folder.")
-@click.option("--no-vtk", is_flag=True, help="Skip the ParaView (legacy VTK) snapshot files.")
+@click.option("--no-vtk", is_flag=True, help="Skip the ParaView snapshot files (binary VTU and a PVD collection).")
 @click.option("--json", "as_json", is_flag=True, help="Print the run summary as JSON on stdout.")
 @click.option("-q", "--quiet", is_flag=True, help="No progress line.")
 @click.option("--resume", is_flag=True, help="Continue an interrupted run in OUT from its last snapshot.")
@@ -410,7 +410,7 @@ def simulate(case, out, no_vtk, as_json, quiet, resume):
     """Run a general SPH case (tank, water blocks, obstacles, gauges) described in TOML.
 
     Writes OUT/<name>.h5 (case, meta, gauge series, particle snapshots with vorticity) and
-    OUT/vtk/<name>_NNNN.vtk for ParaView.
+    OUT/vtk/<name>_NNNN.vtu with OUT/vtk/<name>.pvd, which ParaView opens as one animation.
 
     Example: wecpipe simulate cases/dambreak2d.toml --out results/dambreak2d
     """
@@ -430,7 +430,7 @@ def simulate(case, out, no_vtk, as_json, quiet, resume):
         click.echo("", err=True)
     _say(f"wrote {path}", as_json)
     if not no_vtk:
-        _say(f"wrote {out / 'vtk'}/{c.name}_*.vtk", as_json)
+        _say(f"wrote {out / 'vtk'}/{c.name}_*.vtu and {out / 'vtk' / (c.name + '.pvd')}", as_json)
     if as_json:
         _emit_json(summary)
     else:
@@ -451,14 +451,14 @@ def simulate(case, out, no_vtk, as_json, quiet, resume):
 @click.option("--alpha", type=float, default=None, help="Artificial viscosity of the viscous run (default: case).")
 @click.option("--inviscid", is_flag=True, help="alpha = 0: added mass and radiation damping only.")
 @click.option("--b33", "b33_source", type=click.Choice(["bem", "inviscid"]), default=None,
-              help="B33 used for Cd [FH-4]: BEM (3D default, as the paper) or an extra inviscid SPH run (2D default).")
+              help="B33 used for Cd (docs/method.md [FH-4]): BEM (3D default, as the paper) or an extra inviscid SPH run (2D default).")
 @click.option("--periods", "n_periods", type=int, default=None, help="Periods simulated (default: case).")
 @click.option("--boundary", type=click.Choice(["mdbc", "dbc"]), default=None, help="Wall treatment (default: case).")
 @click.option("--body-refine", type=click.IntRange(1, 4), default=None,
               help="Body particles at spacing dp/K, K = 1-4: a smoother wall (default: case forced_heave.body_refine).")
 @click.option("--remesh/--no-remesh", default=None,
               help="Axisymmetric: split and merge fluid rings whose area V/dp^2 leaves [0.6, 1.7] "
-                   "(default: case forced_heave.axi_remesh; README, 'Axisymmetric mode').")
+                   "(default: case forced_heave.axi_remesh; docs/axisymmetric.md).")
 @click.option("--quarter/--full", default=True, show_default=True,
               help="3D: a quarter tank with two symmetry planes (2D: a half); --full: the whole tank.")
 @click.option("--dim", type=click.Choice(["2", "3", "axi"]), default=None,
@@ -466,7 +466,7 @@ def simulate(case, out, no_vtk, as_json, quiet, resume):
                    "axi: the body of revolution in the meridian plane (same as --axisymmetric) "
                    "(default: case forced_heave.dim, which defaults to 3).")
 @click.option("--axisymmetric", is_flag=True,
-              help="Axisymmetric (r, z) SPH (SPEC section 5b): a body of revolution at about 2D cost.")
+              help="Axisymmetric (r, z) SPH (docs/method.md section 5b): a body of revolution at about 2D cost.")
 @click.option("--dp-sweep", default=None, help="D1,D2,...: convergence study over these dp [m].")
 @click.option("--d-over-dp-sweep", default=None,
               help="N1,N2,...: convergence study over these D/dp (with three or more: Richardson "
@@ -479,7 +479,7 @@ def simulate(case, out, no_vtk, as_json, quiet, resume):
 def forced_heave(case, amplitude, period, dp, d_over_dp, alpha, inviscid, b33_source, n_periods, boundary, body_refine, remesh, quarter,
                  dim, axisymmetric, dp_sweep, d_over_dp_sweep, checkpoint_every, bem_file, out, as_json, verbose):
     """SPH forced-heave test: added mass A33, radiation damping B33 and drag coefficient Cd
-    from the Fourier analysis of the fluid force (SPEC section 6), with per-period spread.
+    from the Fourier analysis of the fluid force (docs/method.md section 6), with per-period spread.
 
     Example: wecpipe forced-heave cases/cylinder2.toml --d-over-dp 50 --axisymmetric --out results/fh
     """

@@ -25,20 +25,12 @@ from .errors import InputError, SimulationError
 # published values of SPEC section 1 (for plots and the note, not used in any computation)
 PUBLISHED_CD = {"sphere": 0.78, "cylinder1": 1.65, "cylinder2": 1.50}
 CHECKPOINT_EVERY = 600.0   # s of wall time between checkpoints: a crash loses at most ten minutes
-# the fastest fluid near the body's edge over the body's speed amplitude a omega: 1.4 in
-# cylinder2's axisymmetric run at D/dp = 50 (0.75 m/s at a omega = 0.52 m/s in the end state of
-# its coefsound 6 run, README "A Cd in under an hour"); a sharper edge may give more, so the
-# low-c0 warning takes 2
+# the fastest fluid near the body's edge over the body's speed amplitude a omega (1.4 measured
+# for cylinder2, docs/axisymmetric.md, "A Cd in under an hour"), with a margin for sharper edges
 MACH_EDGE_FACTOR = 2.0
-# Below the default sound speed (coefsound 15, the ladders'), Cd was measured unchanged only where
-# the radiation damping is a small part of the damping the drag fit reads: cylinder2 (B33 over the
-# drag's equivalent linear damping 0.17) gave Cd within 0.02 of coefsound 15 at 5, 6 and 7.5
-# (D/dp = 50), while cylinder1 (1.7) gave 1.17, 1.47 and 1.37 at 5, 7.5 and 15 (D/dp = 28, six
-# periods, README "A Cd in under an hour"), and 1.44 at 15 with the amplitude 1e-4 larger: no
-# trend in c0, but the total damping moves by a few per cent from period to period and run to
-# run, and that weighs in Cd in proportion to the ratio. At 0.5 cylinder1's scatter (0.14 at 1.7)
-# would be about 0.04 in Cd, inside the 0.05 uncertainty wecpipe quotes for cylinder2; above it
-# a run below coefsound 15 warns.
+# below the default sound speed a run warns when B33 exceeds this share of the drag's equivalent
+# linear damping: run-to-run scatter of the total damping weighs in Cd in proportion to the share
+# (docs/axisymmetric.md, "A Cd in under an hour")
 RADIATION_SHARE_LOW_C0 = 0.5
 
 
@@ -197,7 +189,7 @@ def _one_run(case, fs, alpha, periods, out, tag, as_json, verbose, checkpoint_ev
               "split": r.split, "merged": r.merged, "particles_end": r.particles_end}
     if fs.axisymmetric and not 0.5 <= r.area_range[0] <= r.area_range[1] <= 2.0:
         _echo(f"  {tag}: warning: fluid particle areas V/dp^2 reached [{r.area_range[0]:.2f}, {r.area_range[1]:.2f}], "
-              "outside [0.5, 2] (radial drift of rings, SPEC section 5b): results near the axis are suspect"
+              "outside [0.5, 2] (radial drift of rings, docs/method.md section 5b): results near the axis are suspect"
               + ("" if fs.remesh else "; --remesh splits and merges rings to hold them in the band"), as_json)
     return series, r.snapshot, path
 
@@ -218,7 +210,7 @@ def _sound_speed_warning(case, fs):
         return None
     return (f"c0 = {fs.settings.c0:.3g} m/s (forced_heave.coefsound = {case.forced_heave.coefsound:g}) is below "
             f"10 |v|max = {10.0 * v_edge:.3g} m/s, |v|max being about {MACH_EDGE_FACTOR:g} a omega = {v_edge:.3g} m/s "
-            "at the body's edge: density errors grow past 1 %; raise forced_heave.coefsound (README, 'A Cd in under "
+            "at the body's edge: density errors grow past 1 %; raise forced_heave.coefsound (docs/axisymmetric.md, 'A Cd in under "
             "an hour')")
 
 
@@ -233,8 +225,8 @@ def _low_c0_radiation_warning(case, share):
             f"{share:.2g} times the drag's equivalent linear damping (B33 (BEM) over (4/3 pi) rho Cd_case A omega a): "
             f"above {RADIATION_SHARE_LOW_C0:g} the reduced sound speed is not validated, and Cd scatters with the run's "
             "settings (cylinder1, 1.7: 1.17, 1.47, 1.37 at coefsound 5, 7.5, 15; cylinder2, 0.17: within 0.02); "
-            f"take this body's Cd at coefsound = {ForcedHeave.coefsound:g}, over several periods (README, 'A Cd in "
-            "under an hour')")
+            f"take this body's Cd at coefsound = {ForcedHeave.coefsound:g}, over several periods (docs/axisymmetric.md, "
+            "'A Cd in under an hour')")
 
 
 def _radiation_share(case, fs, b33_bem):
@@ -324,19 +316,19 @@ def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33
             what = " and ".join(f"its {k} {v:.2f} dp" for k, v in bad.items())
             _echo(f"  warning: the body is off the lattice: {what} from midway between lattice lines (0 is "
                   "aligned, 0.5 puts fluid on the surface; whole R/dp, (depth - draft)/dp and depth/dp align them): "
-                  "A33, B33 and Cd carry that offset (README, forced heave, 'Resolution')", as_json)
+                  "A33, B33 and Cd carry that offset (docs/forced-heave.md, 'Resolution')", as_json)
         if fs.cleared:
             _echo(f"  {fs.cleared} fluid lattice points on a flat face of the body left out (they would start among "
-                  "the finer body's particles; README, 'Wall roughness')", as_json)
+                  "the finer body's particles; docs/validation.md, 'Wall roughness')", as_json)
         if fs.axisymmetric:
-            _echo("  warning: the axisymmetric mode is experimental (README, 'Axisymmetric mode'): checked on the "
+            _echo("  warning: the axisymmetric mode is experimental (docs/axisymmetric.md): checked on the "
                   "inviscid hemisphere (A33, B33 within 2 % of Capytaine at D/dp = 50) and on cylinder2, whose Cd "
                   "converged at order about 2 to 1.20 +- 0.05, with D/dp = 50 about 7 % above the limit "
                   "(the default tank's differs from the earlier tank's by 0.01 at D/dp = 50, 0.02 at 40, 0.04 at 30; cylinder1's, at KC 0.57, "
-                  "moved by a third with the tank: not yet converged; README, 'Tank size'); particle areas drift "
+                  "moved by a third with the tank: not yet converged; docs/validation.md, 'Tank size'); particle areas drift "
                   "without --remesh; --d-over-dp-sweep estimates the discretisation error of your body's Cd; "
                   "cases/cylinder2_axi.toml's [forced_heave] runs D/dp = 50 in about a third of the steps, for bodies "
-                  "whose Cd outweighs the radiation damping (README, 'A Cd in under an hour')", as_json)
+                  "whose Cd outweighs the radiation damping (docs/axisymmetric.md, 'A Cd in under an hour')", as_json)
         back = forced.return_times(fs, case.body.radius)
         zone_wl = fs.damping_length / fs.wavelength
         share = _radiation_share(case, fs, b33_bem)   # weighs both the short zone and a low c0
@@ -348,7 +340,7 @@ def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33
             _echo(f"  warning: the damping zone is {zone_wl:.2g} wavelengths long: the part of the radiated wave it "
                   f"reflects is back at the body after {back['zone']:.1f} periods, within the {periods} simulated, and "
                   f"moves the analysed force{how}; "
-                  "forced_heave.damping_wavelengths >= 1 is the default (README, 'Tank size')", as_json)
+                  "forced_heave.damping_wavelengths >= 1 is the default (docs/validation.md, 'Tank size')", as_json)
         slow = _sound_speed_warning(case, fs)
         if slow:
             _echo("  warning: " + slow, as_json)
@@ -521,7 +513,6 @@ def _write_run(case, fs, series, snap, co, fit, alpha, periods, n_analysis, row,
         io.save_figure(fig, p)
         plots.close(fig)
         _echo(f"wrote {p}", as_json)
-        from .simulate import write_vtk
-        vp = out / f"{case.name}_fh_{tag}_final.vtk"
-        write_vtk(vp, snap, vort)
+        from .particles_io import write_vtu
+        vp = write_vtu(out / f"{case.name}_fh_{tag}_final.vtu", snap, vort)
         _echo(f"wrote {vp}", as_json)

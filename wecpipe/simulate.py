@@ -1,6 +1,6 @@
 """General SPH cases for ``wecpipe simulate``: TOML -> particles -> run -> HDF5 (+ VTK).
 
-Schema (SI units; see README "SPH cases"):
+Schema (SI units; see docs/cases.md):
 
     name = "dambreak2d"
     [solver]   dim, dp, coefh, coefsound, reference_depth, alpha, delta, diffusion, cfl, boundary,
@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import sph
+from . import particles_io, sph
 from .cases import CaseError, _Section
 
 
@@ -188,30 +188,6 @@ def _elevation(arrays, pos, dp, dim):
     return float(arrays["z"][sel].max() + 0.5 * dp) if np.any(sel) else 0.0
 
 
-def write_vtk(path, a, vort=None):
-    """Legacy VTK polydata (ASCII): points with velocity, density, pressure, kind, id (ParaView reads the series)."""
-    from .io import atomic_path
-    n = len(a["x"])
-    with atomic_path(path) as tmp:
-        with open(tmp, "w") as fh:
-            fh.write("# vtk DataFile Version 3.0\nwecpipe SPH particles\nASCII\nDATASET POLYDATA\n")
-            fh.write(f"POINTS {n} double\n")
-            np.savetxt(fh, np.column_stack([a["x"], a["y"], a["z"]]), fmt="%.7g")
-            fh.write(f"VERTICES {n} {2 * n}\n")
-            np.savetxt(fh, np.column_stack([np.ones(n, int), np.arange(n)]), fmt="%d")
-            fh.write(f"POINT_DATA {n}\nVECTORS velocity double\n")
-            np.savetxt(fh, np.column_stack([a["vx"], a["vy"], a["vz"]]), fmt="%.7g")
-            if vort is not None:
-                fh.write("VECTORS vorticity double\n")
-                np.savetxt(fh, vort, fmt="%.7g")
-            for key in ("rho", "pressure"):
-                fh.write(f"SCALARS {key} double 1\nLOOKUP_TABLE default\n")
-                np.savetxt(fh, a[key], fmt="%.7g")
-            for key in ("kind", "id"):
-                fh.write(f"SCALARS {key} int 1\nLOOKUP_TABLE default\n")
-                np.savetxt(fh, a[key], fmt="%d")
-
-
 def _resume_state(final: Path, case: SphCase):
     """The last snapshot and the gauge series of an unfinished run of this case, or None."""
     import h5py
@@ -282,6 +258,12 @@ def run_case(case: SphCase, out: Path, *, progress=None, vtk=True, resume=False)
                         "dim": st.dim, "dp": st.dp, "h": st.h, "c0": st.c0})
         snaps = f.create_group("snapshots")
         k_snap = [0]
+        pvd = []   # (time, VTU file) of the snapshots, for the ParaView collection
+
+        def write_particles(a, vort, t, k):
+            vtu = particles_io.write_vtu(out / "vtk" / f"{case.name}_{k:04d}.vtu", a, vort)
+            pvd.append((t, vtu))
+            particles_io.write_pvd(out / "vtk" / f"{case.name}.pvd", pvd)
 
         def snapshot(s):
             a = s.arrays()
@@ -293,7 +275,7 @@ def run_case(case: SphCase, out: Path, *, progress=None, vtk=True, resume=False)
                 g.create_dataset(key, data=a[key], compression="gzip", compression_opts=1)
             g.create_dataset("vorticity", data=vort, compression="gzip", compression_opts=1)
             if vtk:
-                write_vtk(out / "vtk" / f"{case.name}_{k_snap[0]:04d}.vtk", a, vort)
+                write_particles(a, vort, s.time, k_snap[0])
             k_snap[0] += 1
             f.flush()
 
@@ -318,8 +300,11 @@ def run_case(case: SphCase, out: Path, *, progress=None, vtk=True, resume=False)
         else:
             # copy the finished snapshots of the interrupted run, then go on from the last one
             with h5py.File(final, "r") as old:
-                for name in sorted(old["snapshots"].keys()):
+                for k, name in enumerate(sorted(old["snapshots"].keys())):
                     old.copy(old["snapshots"][name], snaps, name=name)
+                    vtu = out / "vtk" / f"{case.name}_{k:04d}.vtu"
+                    if vtk and vtu.exists():
+                        pvd.append((float(old["snapshots"][name].attrs["time"]), vtu))
             k_snap[0] = state["snapshots"]
             # snapshots stay on the grid of whole output intervals
             next_snap = (math.floor(state["time"] / case.output_interval + 1e-9) + 1) * case.output_interval
