@@ -1,7 +1,7 @@
 """Issue 6, "done when": cylinder2's Cd at D/dp = 50 from one command, and how long it takes.
 
 Runs `wecpipe forced-heave CASE --json --out OUT` (default cases/cylinder2_axi.toml: the
-axisymmetric model at coefsound 5 with every h c0 term of coefsound 15, README, "A Cd in
+axisymmetric model at coefsound 5 with every h c0 term of coefsound 15, docs/axisymmetric.md, "A Cd in
 under an hour"), times the whole command (BEM included, solved or from the cache), and sets the
 Cd beside the ladder's coefsound 15 rows at the same D/dp (benchmarks/ladder_axisymmetric.json):
 the one in the same tank, when there is one, and the one in the default tank (R + 2 wavelengths,

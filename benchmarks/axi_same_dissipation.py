@@ -2,7 +2,7 @@
 
 The axisymmetric forced heave of cylinder2 takes its time step from the sound speed
 (dt = CFL h / c0, [SPH-7]): c0 = coefsound sqrt(g d) with coefsound 15 (the paper's). Its Cd
-moves with coefsound (at D/dp 25: 1.18, 1.35, 1.45 for 10, 15, 20; README, 'Axisymmetric
+moves with coefsound (at D/dp 25: 1.18, 1.35, 1.45 for 10, 15, 20; docs/axisymmetric.md, 'Axisymmetric
 mode'), but through the terms that scale with h c0: the artificial viscosity of [SPH-3]
 (a kinematic viscosity of about alpha h c0 / 8), the density diffusion of [SPH-5] (delta h c0)
 and the near-axis viscosity floor (axis_alpha). At the flow's Mach number, 0.5 m/s against

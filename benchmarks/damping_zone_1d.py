@@ -11,7 +11,7 @@ integrated here from the wall (u = 0) back through the zone to the undamped wate
 solution is split into the incident and reflected waves; |R| is the ratio of their amplitudes.
 Units: wavelength 1, phase speed 1 (g h = 1). This is a guide to how the reflection depends on
 the zone's length and rate, not the SPH figure: the model has no depth dependence and no
-particles (README, 'Tank size').
+particles (docs/validation.md, 'Tank size').
 
     python benchmarks/damping_zone_1d.py
 

@@ -22,8 +22,8 @@ after an interruption and, once finished, is read back; the other forms run thro
 Run alone (OpenMP threads spin):
     python benchmarks/ladder_axisymmetric.py [--periods 3] [--points cylinder2:20,25,30 cylinder1:28]
         [--form ring] [--coefsound 15] [--body-refine 2] [--cli-out results/ladder_axi]
-Rows carry the tank they ran in (tank_wavelengths, damping_wavelengths: rows from before README
-'Tank size' ran in the earlier default, 1 and 0.5); only rows in the case's own tank count for the
+Rows carry the tank they ran in (tank_wavelengths, damping_wavelengths: rows from before the
+larger default tank, docs/validation.md 'Tank size', ran in the earlier one, 1 and 0.5); only rows in the case's own tank count for the
 convergence and the cost fit, and a point is rerun when the case's tank changed.
 Rows carry body_refine (the body's spacing dp/K; rows from before it existed ran at K = 1), and
 the cost extrapolation uses the default K = 2 rows. A row run with --shared-cpu (beside another
@@ -57,7 +57,8 @@ REFERENCE = {"cylinder2": {"sph": 1.50, "experiment": 1.4}, "cylinder1": {"sph":
 @functools.lru_cache(maxsize=None)
 def case_tank(name):
     """The tank the shipped case `name` runs in: (tank_wavelengths, damping_wavelengths). Rows
-    from before README 'Tank size' ran in the earlier default (1, 0.5) and carry it."""
+    from before the larger default tank (docs/validation.md, 'Tank size') ran in the earlier one
+    (1, 0.5) and carry it."""
     fh = load_case(ROOT / "cases" / f"{name}.toml").forced_heave
     return fh.tank_wavelengths, fh.damping_wavelengths
 
@@ -175,7 +176,7 @@ def ladder_rows(rows, name):
     """The ladder that convergence() reads for case `name`: the default runs of the longest
     duration that has three resolutions or more, as (periods, rows by D/dp); (None, {}) for none.
     Runs of different lengths are not mixed: cylinder1's three-period runs measured a start-up
-    transient, and its ladder is the six-period one (README, 'Tank size'); cylinder2's is the
+    transient, and its ladder is the six-period one (docs/validation.md, 'Tank size'); cylinder2's is the
     three-period one."""
     for periods in sorted({r.get("periods") for r in rows if r["case"] == name and r.get("periods")}, reverse=True):
         use = default_rows(rows, name, periods)
@@ -191,7 +192,7 @@ def convergence(rows):
     finest run's Cd, `uncertainty` the GCI band (or half the range where no order is measured)
     and the per-period spread added in quadrature: what a run at that resolution gives, and how
     far from the limit it may be. The Cd wecpipe recommends weighs these rows with the other
-    tank's ladder (README, 'Axisymmetric mode')."""
+    tank's ladder (docs/axisymmetric.md)."""
     from wecpipe.convergence import richardson
     out = {}
     for name in REFERENCE:
@@ -217,7 +218,7 @@ def normalise(rows):
         r.setdefault("coefsound", 15.0)                    # written before --coefsound
         r.setdefault("dissipation_coefsound", 0.0)         # before it existed: alpha at the run's c0
         r.setdefault("body_refine", 1)                     # written before body_refine (dp/1)
-        r.setdefault("tank_wavelengths", 1.0)              # written before README 'Tank size':
+        r.setdefault("tank_wavelengths", 1.0)              # written before docs/validation.md 'Tank size':
         r.setdefault("damping_wavelengths", 0.5)           # the earlier default tank
     return rows
 

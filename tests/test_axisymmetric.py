@@ -138,12 +138,12 @@ def test_inviscid_cylinder_runs_through_with_the_near_axis_floor():
     # near-axis viscosity floor a ring near the axis was shot down it and through the floor
     # (stopped at t = 2.5 s, measured); at this coarse resolution 2h covers two thirds of the
     # body's radius and the floor needs 0.05 (the default 0.01 carries D/dp = 20 and 30 through;
-    # README, "Axisymmetric mode"). It must run through, with the two analysed periods' B33
+    # docs/axisymmetric.md). It must run through, with the two analysed periods' B33
     # within 10 % of each other (measured 23.1 and 23.4 kg/s: separation at the sharp edge,
     # which an inviscid SPH run has too, not BEM's 4.0) and A33 within 25 % of BEM's 6.08 kg
     # (measured 6.55: coarse; the periods give 5.8 and 7.3).
     # In the tank the figures were measured in (R + 1 wavelength, zone of 1/2, the default before
-    # README 'Tank size'): the subject is the floor, and this tank costs half the default one.
+    # docs/validation.md 'Tank size'): the subject is the floor, and this tank costs half the default one.
     case = load_case("cases/cylinder2.toml")
     case = dataclasses.replace(case, forced_heave=dataclasses.replace(
         case.forced_heave, axi_axis_alpha=0.05, tank_wavelengths=1.0, damping_wavelengths=0.5))
@@ -169,7 +169,7 @@ def test_corrected_ring_form_balances_the_fluid_at_rest_where_walls_meet_the_axi
     # allows the planar wall's 0.25 g in z and a tenth of the uncorrected radial push.
     # The body on the fluid's own lattice (body_refine = 1): on the default finer lattice (dp/2,
     # the true shape) a fluid particle whose cell reaches into a curved body starts nearer than
-    # dp to its particles, a start-up push of its own (README, "Wall force") that is not this
+    # dp to its particles, a start-up push of its own (docs/validation.md, "Wall roughness") that is not this
     # test's subject.
     kw = dict(period=3.2, amplitude=0.25) if name == "sphere" else {}
     fs = forced.setup(load_case(f"cases/{name}.toml"), dim="axi", d_over_dp=25, alpha=0.0, body_refine=1, **kw)

@@ -20,7 +20,7 @@ def test_shipped_cases_load(name):
 def test_the_one_command_cd_case_is_cylinder2_with_the_same_dissipation():
     # cases/cylinder2_axi.toml runs cylinder2's axisymmetric forced heave at half the sound speed
     # with alpha, delta and the near-axis floor scaled so that every h c0 term is that of
-    # coefsound 15, the sound speed of cylinder2's ladder (README, "Axisymmetric mode"). So it must
+    # coefsound 15, the sound speed of cylinder2's ladder (docs/axisymmetric.md). So it must
     # be cylinder2 in everything but [forced_heave], and alpha c0 must be cylinder2's (to round-off).
     from dataclasses import asdict
     fast, ref = load_case(ROOT / "cases" / "cylinder2_axi.toml"), load_case(ROOT / "cases" / "cylinder2.toml")

@@ -117,7 +117,7 @@ def test_heaving_section_2d_signs_and_magnitude(tmp_path):
     np.testing.assert_allclose(tank["return_periods"]["zone"], 2 * (zone - 0.1) / cg / 0.8, rtol=1e-6)
     np.testing.assert_allclose(tank["return_periods"]["wall"], 2 * (tank["half_width"] - 0.1) / cg / 0.8, rtol=1e-6)
     assert tank["return_periods"]["zone"] < 3
-    assert "damping zone is 0.35 wavelengths long" in r.stderr and "README, 'Tank size'" in r.stderr
+    assert "damping zone is 0.35 wavelengths long" in r.stderr and "docs/validation.md, 'Tank size'" in r.stderr
     assert (tmp_path / "o" / "section2d_fh_2d_dodp10_q_inviscid.h5").exists()
     assert (tmp_path / "o" / "section2d_fh_2d_dodp10_q_inviscid_force.png").exists()
     # a repeated command reads the finished run back instead of running it again
@@ -462,7 +462,7 @@ def test_body_on_a_finer_lattice_is_a_smoother_wall():
     # the body and B33 from the force comes down towards Ursell's (1949) 7821 N s/m per m
     # (benchmarks/energy_budget_2d.py). Measured here: P_wave / P_in 0.626 -> 0.750, B33
     # 10626 -> 8318 (+36 % -> +6.4 %; at dp 0.635 and 10500 on an AVX2 machine, 0.608 and 11036
-    # built for generic x86-64: README, "Wall roughness"); in the benchmark's tank (6 mm
+    # built for generic x86-64: docs/validation.md, "Wall roughness"); in the benchmark's tank (6 mm
     # shallower) +15.7 % at dp/2, and at D/dp = 26 +28.5 % -> +8.0 % (+9.8 % at dp/4; a rerun on one thread gave +11.8 % and
     # +6.2 %: a few per cent of run-to-run scatter). Margins: the ratio up by 0.08, B33
     # down by 15 % and within 20 % of Ursell's at dp/2 (the tank-to-tank scatter at D/dp 16),
@@ -656,7 +656,7 @@ def test_low_sound_speed_warning_follows_ten_times_the_edge_speed(name, coefsoun
 def test_low_sound_speed_warns_where_the_radiation_damping_weighs(name, b33, coefsound, warns):
     # A reduced c0 left cylinder2's Cd (B33 over the drag's linear damping 0.17) within 0.02 of
     # coefsound 15, while cylinder1's (1.7) scattered by 0.3 over coefsound 5, 7.5 and 15 (D/dp =
-    # 28, six periods; README, 'A Cd in under an hour'). So a run below the default coefsound
+    # 28, six periods; docs/axisymmetric.md, 'A Cd in under an hour'). So a run below the default coefsound
     # warns when that ratio passes RADIATION_SHARE_LOW_C0 = 0.5: cylinder1 at 5 and 7.5 warns, at 15 it does not;
     # cylinder2 and the shipped fast case (both 0.17) stay quiet, and so does a run with no BEM
     # B33 (the ratio unknown). B33 is the BEM value at the forcing period (cases/*.toml, as in

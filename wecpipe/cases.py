@@ -128,25 +128,25 @@ class ForcedHeave:
     run), periods simulated (the first is the ramp), analysis_periods (last whole periods
     Fourier-analysed), tank_wavelengths (tank half-width = R + this x radiated wavelength,
     default 2), damping_wavelengths (length of the damping zone at the tank's edge, in
-    wavelengths, default 1: a shorter zone reflects enough to move Cd, README 'Tank size'),
+    wavelengths, default 1: a shorter zone reflects enough to move Cd, docs/validation.md 'Tank size'),
     tank_depth [m] (0: the water depth, or max(draft + D, wavelength/2) in deep water),
     coefsound (c0 = coefsound sqrt(g depth)), boundary ("mdbc" or "dbc"), axi_momentum (the
     axisymmetric mode's form of [AX-2]: "ring", the corrected ring form and default;
-    "ring_uncorrected", "blend" or "area", see sph.SolverSettings and README), wall_force (mDBC:
+    "ring_uncorrected", "blend" or "area", see sph.SolverSettings and docs/axisymmetric.md), wall_force (mDBC:
     "normal", the pressure force of a wall on the fluid along the wall's normal, or "pair",
     along the pair lines as DualSPHysics, the default; "normal" is experimental, see
-    sph.SolverSettings and README, "Wall roughness"), body_refine (the body's particles on a lattice
-    of spacing dp / body_refine, 1 to 4, default 2: a finer body is a smoother wall; README,
-    "Wall roughness"), axi_remesh (the axisymmetric mode splits and merges fluid rings whose area
-    V/dp^2 leaves [0.6, 1.7], SPEC section 5b; default false; README, "Axisymmetric mode"),
+    sph.SolverSettings and docs/validation.md, "Wall roughness"), body_refine (the body's particles on a lattice
+    of spacing dp / body_refine, 1 to 4, default 2: a finer body is a smoother wall;
+    docs/validation.md, "Wall roughness"), axi_remesh (the axisymmetric mode splits and merges fluid rings whose area
+    V/dp^2 leaves [0.6, 1.7], SPEC section 5b; default false; docs/axisymmetric.md),
     axi_axis_alpha (the axisymmetric mode's artificial viscosity floor near the axis: a pair whose
     nearer ring lies within 2h of the axis has at least axi_axis_alpha (1 - r_min / 2h), also in
     the inviscid run; default 0.01, below the viscous run's alpha, so only the inviscid run
-    changes; README, "Axisymmetric mode"), dissipation_coefsound (0, the default: alpha, the
+    changes; docs/axisymmetric.md), dissipation_coefsound (0, the default: alpha, the
     density diffusion delta and axi_axis_alpha act at the run's c0; a number: they are the values
     at c0 = dissipation_coefsound sqrt(g depth) and are scaled by dissipation_coefsound /
     coefsound, which keeps every term that scales with h c0 while a lower coefsound takes fewer
-    steps; README, "Axisymmetric mode", benchmarks/axi_same_dissipation.py), dim (the geometry
+    steps; docs/axisymmetric.md, benchmarks/axi_same_dissipation.py), dim (the geometry
     `wecpipe forced-heave` runs when neither --dim nor --axisymmetric is given: "3", the default,
     "2" or "axi"; a choice of model, not of physics, so it stays out of the case hash: the run
     keys carry the geometry a run used).
@@ -421,7 +421,7 @@ def parse_case(text: str, fname: str = "<case>") -> Case:
     aperiods = s.integer("analysis_periods", 3, ge=1, le=1000)
     # the default tank: a zone of one wavelength reflects a few per cent of the radiated wave and
     # leaves cylinder1's per-period Cd steady; half a wavelength in a tank of R + 1 wavelength
-    # moved it from 1.4 to 0.93 by the fifth period (README, 'Tank size')
+    # moved it from 1.4 to 0.93 by the fifth period (docs/validation.md, 'Tank size')
     tank_wl = s.number("tank_wavelengths", ForcedHeave.tank_wavelengths, gt=0, le=20)
     damp_wl = s.number("damping_wavelengths", ForcedHeave.damping_wavelengths, gt=0, le=20)
     tank_depth = s.number("tank_depth", 0.0, ge=0, unit="m")

@@ -7,7 +7,7 @@ Tank rule: the tank's half-width is R + tank_wavelengths x lambda (lambda the
 radiated wavelength at the forcing period and tank depth; default 2), with a damping
 zone over its outer damping_wavelengths x lambda (default 1: a zone of half a
 wavelength reflects enough of the radiated wave to move Cd once the reflection is
-back at the body, see return_times and README, 'Tank size'); the depth is the case's water
+back at the body, see return_times and docs/validation.md, 'Tank size'); the depth is the case's water
 depth, or max(draft + D, lambda/2) in deep water (the radiated wave has decayed
 to exp(-pi) = 4 % there), unless forced_heave.tank_depth says otherwise.
 In 3D an axisymmetric body can run on a quarter of the tank (symmetry planes

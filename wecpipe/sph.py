@@ -210,12 +210,12 @@ class SolverSettings:
     # [0.05, 0.3] h (Simulation::choose_skin; about 0.05 h in forced heave, 0.15-0.2 h in a dam break)
     list_skin: float | str = "auto"
     # axisymmetric [AX-2]: "ring" (corrected ring form), "ring_uncorrected", "blend" (the
-    # uncorrected form blended to the area form within 2h of the axis), "area" (README, Axisymmetric)
+    # uncorrected form blended to the area form within 2h of the axis), "area" (docs/axisymmetric.md)
     axi_momentum: str = "ring"
     # mDBC: the pressure part of a fluid-wall pair's force along the pair line ("pair",
     # DualSPHysics' form, the default) or along the wall's normal ("normal", experimental: the
     # normal is the ghost offset's direction, true only where the ghost mirrors through a face;
-    # see Params::wall_force and README, "Wall roughness")
+    # see Params::wall_force and docs/validation.md, "Wall roughness")
     wall_force: str = "pair"
 
     @property
