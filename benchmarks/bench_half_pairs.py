@@ -40,7 +40,7 @@ def child(case_path, dim, d_over_dp, reps):
 
     import numpy as np
 
-    from wecpipe import forced, sph
+    from wecpipe import forced_heave as forced, sph
     from wecpipe.cases import load_case
     case = load_case(case_path)
     fs = forced.setup(case, d_over_dp=d_over_dp, dim=dim)

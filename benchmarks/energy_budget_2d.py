@@ -44,7 +44,7 @@ from hemisphere_energy_axisymmetric import PERIOD, first_harmonic
 
 from scipy.integrate import quad
 
-from wecpipe import cases, forced
+from wecpipe import cases, forced_heave as forced
 from wecpipe.freqdomain import wavenumber
 
 NAME = "energy_budget_2d"

@@ -64,7 +64,7 @@ def dambreak(path, steps, **over):
 
 
 def forced(case_file, dim, d_over_dp, steps, **over):
-    from wecpipe import cases, forced as fh, sph
+    from wecpipe import cases, forced_heave as fh, sph
     case = cases.load_case(ROOT / case_file)
     fs = fh.setup(case, d_over_dp=d_over_dp, dim=dim)
     st = sph.SolverSettings(**{**fs.settings.__dict__, **over})

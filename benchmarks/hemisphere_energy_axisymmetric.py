@@ -39,7 +39,7 @@ import numpy as np
 from _common import merge_rows, read, update
 from hemisphere_axisymmetric import case_text
 
-from wecpipe import cases, forced
+from wecpipe import cases, forced_heave as forced
 
 NAME = "hemisphere_energy_axisymmetric"
 PERIOD, AMPLITUDE, RADIUS = 3.2, 0.25, 2.5

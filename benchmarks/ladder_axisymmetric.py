@@ -46,7 +46,7 @@ from pathlib import Path
 import numpy as np
 from _common import HERE, ROOT, CliFailed, cli_json, locked, write
 
-from wecpipe import forced, hydro
+from wecpipe import forced_heave as forced, hydro
 from wecpipe.cases import load_case
 from wecpipe.io import to_jsonable
 

@@ -136,7 +136,7 @@ def cost_estimate(doc):
     D/dp = 7 and 10). Also the exponent of the measured wall time in D/dp between the two
     finest runs, where there are two."""
     from wecpipe.cases import load_case
-    from wecpipe.forced import tank_size
+    from wecpipe.forced_heave import tank_size
     import math
     rows2 = doc["cd"].get("cylinder2", [])
     if not rows2:

@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 from click.testing import CliRunner
 
-from wecpipe import axiverify, forced, sph
+from wecpipe import axiverify, forced_heave as forced, sph
+from wecpipe.forced_heave import experiment
 from wecpipe.cases import CaseError, load_case, parse_case
 from wecpipe.cli import cli
 
@@ -325,7 +326,7 @@ def test_an_sph_instability_is_a_one_line_error(tmp_path, monkeypatch):
     # the solver's instability check (SPEC section 5) reaches the user as one line, exit 1
     def unstable(*a, **k):
         raise RuntimeError("SPH instability at step 12 (t = 0.01 s): particle 3: density outside [0.7, 1.3] rho0")
-    monkeypatch.setattr(forced, "run", unstable)
+    monkeypatch.setattr(experiment, "run", unstable)
     p = tmp_path / "s.toml"
     p.write_text(SMALL.format(shape="cylinder"))
     r = CliRunner().invoke(cli, ["forced-heave", str(p), "--axisymmetric", "--inviscid", "--out", str(tmp_path / "o")])

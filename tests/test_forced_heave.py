@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from click.testing import CliRunner
 
-from wecpipe import forced
+from wecpipe import forced_heave as forced
 from wecpipe.cases import CaseError, load_case, parse_case
 from wecpipe.cli import cli
 
@@ -71,7 +71,7 @@ def test_body_on_a_finer_lattice_fills_the_same_shell():
     for k, area in ((1, 0.2 * 0.2 - 0.08 * 0.08), (2, 0.2 * 0.21 - 0.08 * 0.09), (4, 0.2 * 0.21 - 0.08 * 0.09)):
         fs = forced.setup(case, dim=2, quarter=False, body_refine=k)
         ps = fs.particles
-        body = ps.kind == forced.sph.MOVING
+        body = ps.kind == forced.geometry.sph.MOVING
         np.testing.assert_allclose(ps.mass[body].sum(), 1000 * area, rtol=1e-9)
         assert fs.body_refine == k
         # the fluid, the tank and the body's lattice measures are those of K = 1
@@ -79,7 +79,7 @@ def test_body_on_a_finer_lattice_fills_the_same_shell():
         assert fs.body_volume == base.body_volume
         # mDBC ghosts mirror each particle into the fluid: outside the body
         g = ps.pos[body] + ps.ghost[body]
-        assert not np.any(forced._inside_body(g, "cylinder", 2, 0.1, 0.12, 0.09))
+        assert not np.any(forced.geometry._inside_body(g, "cylinder", 2, 0.1, 0.12, 0.09))
     with pytest.raises(CaseError, match="body_refine = 5"):
         forced.setup(case, dim=2, body_refine=5)
     with pytest.raises(CaseError, match="forced_heave.body_refine = 0: must be >= 1"):
@@ -226,12 +226,12 @@ def test_forced_heave_command_continues_after_ctrl_c(tmp_path, monkeypatch):
     # exits 130 with the state on disk and no result file; the same command continues from the
     # checkpoint, gives the uninterrupted command's coefficients (to round-off, see above; 1e-8)
     # and removes the checkpoint once the run's file is written
-    from wecpipe import forced_cli
+    from wecpipe.forced_heave import store
     args = ["forced-heave", str(section(tmp_path, periods=2, analysis=1)), "--dim", "2", "--inviscid", "--json"]
     ref = CliRunner().invoke(cli, args + ["--out", str(tmp_path / "ref")])
     assert ref.exit_code == 0, ref.output
     out = tmp_path / "o"
-    save = forced_cli._save_checkpoint
+    save = store.save_checkpoint
     calls = []
 
     def stopping_save(path, key, state):
@@ -239,14 +239,14 @@ def test_forced_heave_command_continues_after_ctrl_c(tmp_path, monkeypatch):
         calls.append(state["time"])
         if len(calls) == 10:
             raise KeyboardInterrupt
-    monkeypatch.setattr(forced_cli, "CHECKPOINT_EVERY", 0.0)
-    monkeypatch.setattr(forced_cli, "_save_checkpoint", stopping_save)
+    monkeypatch.setattr(store, "CHECKPOINT_EVERY", 0.0)
+    monkeypatch.setattr(store, "save_checkpoint", stopping_save)
     r = CliRunner().invoke(cli, args + ["--out", str(out)])
     assert r.exit_code == 130, r.output
     ckpt = out / ".section2d_fh_2d_dodp10_q_inviscid.checkpoint.h5"
     assert ckpt.exists() and "the same command continues" in r.stderr
     assert not (out / "section2d_fh_2d_dodp10_q_inviscid.h5").exists()
-    monkeypatch.setattr(forced_cli, "_save_checkpoint", save)
+    monkeypatch.setattr(store, "save_checkpoint", save)
     r2 = CliRunner().invoke(cli, args + ["--out", str(out)])
     assert r2.exit_code == 0, r2.output
     assert f"continuing from the checkpoint at t = {calls[-1]:.4g} s" in r2.stderr
@@ -261,7 +261,7 @@ def test_checkpoint_every_option_reaches_the_run_and_is_checked(tmp_path, monkey
     # --checkpoint-every sets the wall time between checkpoints (600 s without it); a value
     # below a second (or not a number), or the option without --out (where no state is saved),
     # is refused in one line, exit 2, before anything is written
-    from wecpipe import forced_cli
+    from wecpipe.forced_heave import experiment, store
     args = ["forced-heave", str(section(tmp_path, periods=2, analysis=1)), "--dim", "2", "--inviscid", "--json"]
     for bad in ("0", "0.5", "-60", "nan"):
         r = CliRunner().invoke(cli, args + ["--out", str(tmp_path / "bad"), "--checkpoint-every", bad])
@@ -276,12 +276,12 @@ def test_checkpoint_every_option_reaches_the_run_and_is_checked(tmp_path, monkey
     def spy(*a, **k):
         seen.append(k["checkpoint_every"])
         return real(*a, **k)
-    monkeypatch.setattr(forced, "run", spy)
+    monkeypatch.setattr(experiment, "run", spy)
     r = CliRunner().invoke(cli, args + ["--out", str(tmp_path / "a"), "--checkpoint-every", "90"])
     assert r.exit_code == 0, r.output
     r = CliRunner().invoke(cli, args + ["--out", str(tmp_path / "b")])
     assert r.exit_code == 0, r.output
-    assert seen == [90.0, forced_cli.CHECKPOINT_EVERY]
+    assert seen == [90.0, store.CHECKPOINT_EVERY]
 
 
 @pytest.mark.slow
@@ -353,7 +353,7 @@ def test_run_key_follows_the_body_lattice_the_run_uses():
     # a run's key hashes the case with the body lattice the run uses, whether it came from the
     # case file or from --body-refine: at dp (K = 1) body_refine drops out of the hash, so a run
     # stored before the option existed (and its checkpoint) keeps its key
-    from wecpipe.forced_cli import _run_key
+    from wecpipe.forced_heave.store import run_key as _run_key
     text = SECTION.format(period=0.8, periods=3, analysis=2, tank=0.75, damp=0.35)
     plain, at_dp = parse_case(text, "s.toml"), parse_case(text + "body_refine = 1\n", "s.toml")
     key = {k: _run_key(plain, forced.setup(plain, dim=2, body_refine=k), 0.0, 3) for k in (1, 2)}
@@ -371,7 +371,7 @@ def test_a_set_up_that_leaves_out_a_fluid_row_has_its_own_run_key(tmp_path):
     # under the right key but of another particle count is not resumed either.
     from pathlib import Path
     from wecpipe.cases import load_case
-    from wecpipe.forced_cli import _load_checkpoint, _run_key, _save_checkpoint
+    from wecpipe.forced_heave.store import load_checkpoint as _load_checkpoint, run_key as _run_key, save_checkpoint as _save_checkpoint
     case = load_case(Path(__file__).resolve().parents[1] / "cases" / "cylinder2.toml")
     fs = forced.setup(case, d_over_dp=15, dim="axi")
     assert fs.cleared == 14
@@ -533,7 +533,7 @@ def test_dissipation_coefsound_keeps_the_h_c0_terms_at_a_lower_sound_speed(tmp_p
     # D/dp 30 stays within 0.01). The products are exact up to round-off (1e-12). Left out (0)
     # the settings are bitwise those of before the field existed, and so is the case hash, so
     # stored runs and checkpoints keep their keys.
-    from wecpipe import forced_cli
+    from wecpipe.forced_heave import experiment
     text = SECTION.format(period=0.8, periods=2, analysis=1, tank=0.75, damp=0.35)
     plain, scaled = parse_case(text, "s.toml"), parse_case(text + "dissipation_coefsound = 15\n", "s.toml")
     g, d = 9.81, 0.3
@@ -551,7 +551,7 @@ def test_dissipation_coefsound_keeps_the_h_c0_terms_at_a_lower_sound_speed(tmp_p
     def stop(fs_run, periods, **kw):
         seen.append(fs_run.settings)
         raise KeyboardInterrupt
-    monkeypatch.setattr(forced_cli.forced, "run", stop)
+    monkeypatch.setattr(experiment, "run", stop)
     path = tmp_path / "s.toml"
     path.write_text(text + "dissipation_coefsound = 15\n")
     r = CliRunner().invoke(cli, ["forced-heave", str(path), "--dim", "2", "--out", str(tmp_path / "o")])
@@ -568,7 +568,7 @@ def test_the_case_dim_chooses_the_geometry_and_the_options_override_it(tmp_path,
     # forced_heave.dim is the geometry `wecpipe forced-heave` runs when neither --dim nor
     # --axisymmetric is given (cases/cylinder2_axi.toml sets "axi": the one-command Cd).
     # It is not physics: the case hash leaves it out, since the run key carries the geometry.
-    from wecpipe import forced_cli
+    from wecpipe.forced_heave import geometry
     text = SECTION.format(period=0.8, periods=2, analysis=1, tank=0.75, damp=0.35)
     assert parse_case(text, "s.toml").forced_heave.dim == "3"
     axi = parse_case(text + 'dim = "axi"\n', "s.toml")
@@ -579,7 +579,7 @@ def test_the_case_dim_chooses_the_geometry_and_the_options_override_it(tmp_path,
     def stop(case, *, dim, **kw):   # the set-up is told the geometry; stop there (no BEM, no run)
         seen.append(dim)
         raise KeyboardInterrupt
-    monkeypatch.setattr(forced_cli.forced, "setup", stop)
+    monkeypatch.setattr(geometry, "setup", stop)
     path = tmp_path / "s.toml"
     path.write_text(text + 'dim = "axi"\n')
     for args, label in (([], "axi"), (["--dim", "2"], 2), (["--dim", "3"], 3), (["--axisymmetric"], "axi")):
@@ -609,12 +609,13 @@ def test_radiation_share_is_b33_over_the_drag_damping_that_fh4_reads():
     # BEM B33 at the forcing period: 3.971 and 44.88 kg/s, cases/*.toml).
     from types import SimpleNamespace
 
-    from wecpipe import forced_cli, fourier
+    from wecpipe import fourier
+    from wecpipe.forced_heave import checks
     for name, b33, expect in (("cylinder2", 3.971, 0.17), ("cylinder1", 44.88, 1.7)):
         case = load_case(ROOT / "cases" / f"{name}.toml")
         fh = case.forced_heave
         fs = SimpleNamespace(omega=2 * math.pi / fh.period, amplitude=fh.amplitude, three_dimensional_force=True)
-        share = forced_cli._radiation_share(case, fs, b33)
+        share = checks.radiation_share(case, fs, b33)
         assert round(share, 2 if share < 1 else 1) == expect
         a1 = -(b33 + b33 / share) * fs.omega * fs.amplitude
         fit = fourier.HarmonicFit(np.array([0.0]), np.array([a1]), np.array([1]))
@@ -622,8 +623,8 @@ def test_radiation_share_is_b33_over_the_drag_damping_that_fh4_reads():
                                   gravity=case.water.gravity, area=case.body.waterplane_area, radiation_damping=b33)
         assert math.isclose(co.drag_coefficient, case.body.drag_coefficient, rel_tol=1e-12)
     # unknown where there is no BEM B33, a 2D section, or no Cd in the case
-    assert forced_cli._radiation_share(case, fs, None) is None
-    assert forced_cli._radiation_share(case, SimpleNamespace(omega=1.0, amplitude=0.1, three_dimensional_force=False), 3.0) is None
+    assert checks.radiation_share(case, fs, None) is None
+    assert checks.radiation_share(case, SimpleNamespace(omega=1.0, amplitude=0.1, three_dimensional_force=False), 3.0) is None
 
 
 @pytest.mark.parametrize("name,coefsound,warns", [("cylinder2_axi", None, False), ("cylinder2", 5.0, False),
@@ -639,12 +640,12 @@ def test_low_sound_speed_warning_follows_ten_times_the_edge_speed(name, coefsoun
     # omega do not depend on the geometry or dp).
     import dataclasses
 
-    from wecpipe import forced_cli
+    from wecpipe.forced_heave import checks
     case = load_case(ROOT / "cases" / f"{name}.toml")
     cs = case.forced_heave.coefsound if coefsound is None else coefsound
     case = dataclasses.replace(case, forced_heave=dataclasses.replace(case.forced_heave, coefsound=cs))
     fs = forced.setup(case, dim=2, d_over_dp=30)
-    msg = forced_cli._sound_speed_warning(case, fs)
+    msg = checks.sound_speed_warning(case, fs)
     assert (msg is not None) == warns, msg
     if warns:
         assert f"forced_heave.coefsound = {cs:g}" in msg and "10.5 m/s" in msg
@@ -664,13 +665,13 @@ def test_low_sound_speed_warns_where_the_radiation_damping_weighs(name, b33, coe
     import dataclasses
     from types import SimpleNamespace
 
-    from wecpipe import forced_cli
+    from wecpipe.forced_heave import checks
     case = load_case(ROOT / "cases" / f"{name}.toml")
     if coefsound is not None:
         case = dataclasses.replace(case, forced_heave=dataclasses.replace(case.forced_heave, coefsound=coefsound))
     fh = case.forced_heave
     fs = SimpleNamespace(omega=2 * math.pi / fh.period, amplitude=fh.amplitude, three_dimensional_force=True)
-    msg = forced_cli._low_c0_radiation_warning(case, forced_cli._radiation_share(case, fs, b33))
+    msg = checks.low_c0_radiation_warning(case, checks.radiation_share(case, fs, b33))
     assert (msg is not None) == warns, msg
     if warns:
         assert f"forced_heave.coefsound = {fh.coefsound:g} is below 15" in msg and "weighs 1.7 times" in msg

@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 from click.testing import CliRunner
 
-from wecpipe import forced, forced_cli, remesh, sph
+from wecpipe import forced_heave as forced, remesh, sph
+from wecpipe.forced_heave import store
 from wecpipe.cases import CaseError, load_case, parse_case
 from wecpipe.cli import cli
 
@@ -109,8 +110,8 @@ def test_remeshed_forced_heave_keeps_the_areas_in_the_band_and_resumes(tmp_path)
     assert len(st["x"]) != fs.particles.n   # the particle count had changed by then
     # through the command's checkpoint file, which carries the ring masses and the next pass's time
     path = tmp_path / ".c.checkpoint.h5"
-    forced_cli._save_checkpoint(path, "key", st)
-    back = forced_cli._load_checkpoint(path, "key", None)
+    store.save_checkpoint(path, "key", st)
+    back = store.load_checkpoint(path, "key", None)
     assert back["next_remesh"] == st["next_remesh"] and np.array_equal(back["mass"], st["mass"])
     rest = forced.run(fs, 3, snapshot=False, resume=back)
     assert rest.steps == full.steps and (rest.split, rest.merged) == (full.split, full.merged)

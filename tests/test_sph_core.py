@@ -454,7 +454,7 @@ def _forced_heave_sim(dim, d_over_dp, tank, half):
     import dataclasses
     from pathlib import Path
 
-    from wecpipe import forced
+    from wecpipe import forced_heave as forced
     from wecpipe.cases import load_case
     case = load_case(Path(__file__).resolve().parents[1] / "cases" / "cylinder2.toml")
     case = dataclasses.replace(case, forced_heave=dataclasses.replace(case.forced_heave, tank_wavelengths=tank,

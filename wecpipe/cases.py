@@ -115,7 +115,7 @@ class Pto:
 _ADDED_FIELDS = {("forced_heave", "wall_force"): "pair", ("forced_heave", "body_refine"): 1,
                  ("forced_heave", "axi_remesh"): False,
                  # the near-axis viscosity floor changes no run whose alpha is at least it (every
-                 # viscous run at the default); forced_cli._run_key marks the runs it does change
+                 # viscous run at the default); forced_heave.store.run_key marks the runs it does change
                  ("forced_heave", "axi_axis_alpha"): 0.01,
                  ("forced_heave", "dissipation_coefsound"): 0.0}   # see Case.hash
 

@@ -483,16 +483,17 @@ def forced_heave(case, amplitude, period, dp, d_over_dp, alpha, inviscid, b33_so
 
     Example: wecpipe forced-heave cases/cylinder2.toml --d-over-dp 50 --axisymmetric --out results/fh
     """
-    from . import forced_cli
+    from .forced_heave import study
     if axisymmetric:
         if dim not in (None, "3", "axi"):
             raise InputError(f"--dim = {dim} with --axisymmetric: the axisymmetric model is its own geometry; "
                              "give one of --dim 2 and --axisymmetric")
         dim = "axi"
-    forced_cli.command(case, amplitude=amplitude, period=period, dp=dp, d_over_dp=d_over_dp, alpha=alpha,
-                       inviscid=inviscid, b33_source=b33_source, n_periods=n_periods, boundary=boundary,
-                       body_refine=body_refine, remesh=remesh, quarter=quarter, dim=dim, dp_sweep=dp_sweep, d_over_dp_sweep=d_over_dp_sweep,
-                       checkpoint_every=checkpoint_every, bem_file=bem_file, out=out, as_json=as_json, verbose=verbose)
+    study.command(case, amplitude=amplitude, period=period, dp=dp, d_over_dp=d_over_dp, alpha=alpha,
+                  inviscid=inviscid, b33_source=b33_source, n_periods=n_periods, boundary=boundary,
+                  body_refine=body_refine, remesh=remesh, quarter=quarter, dim=dim, dp_sweep=dp_sweep,
+                  d_over_dp_sweep=d_over_dp_sweep, checkpoint_every=checkpoint_every, bem_file=bem_file, out=out,
+                  as_json=as_json, verbose=verbose)
 
 
 def _terminate(signum, frame):

@@ -1,0 +1,113 @@
+"""The forced-heave run store: a finished run's HDF5 file is read back instead of repeated,
+and a run in progress saves its state to a checkpoint beside it (OUT/.NAME.checkpoint.h5),
+both keyed by the case and the run's settings (run_key) and written atomically.
+"""
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+
+import numpy as np
+
+from .. import io
+from .experiment import STATE_FIELDS
+
+CHECKPOINT_EVERY = 600.0   # s of wall time between checkpoints: a crash loses at most ten minutes
+
+
+def applied_alpha(case, alpha):
+    """The artificial viscosity a run applies: alpha as given (the case's or --alpha) times
+    forced_heave.dissipation_scale (1 by default; see geometry.setup)."""
+    return alpha * case.forced_heave.dissipation_scale
+
+
+def checkpoint_path(path):
+    """The checkpoint file of the run file `path`."""
+    return path.with_name(f".{path.stem}.checkpoint.h5")
+
+
+def save_checkpoint(path, key, state):
+    """Write an experiment.run state atomically (temporary file, then rename)."""
+    import h5py
+    with io.atomic_path(path) as tmp:
+        with h5py.File(tmp, "w") as f:
+            f.attrs["run_key"] = key
+            for k in ("time", "steps", "wall_time"):
+                f.attrs[k] = state[k]
+            f.attrs["area_range"] = np.asarray(state["area_range"], float)
+            for k in STATE_FIELDS + ("force_time", "force"):
+                f.create_dataset(k, data=np.asarray(state[k]))
+            if "mass" in state:   # a run that splits and merges rings (experiment.run, fs.remesh)
+                f.create_dataset("mass", data=np.asarray(state["mass"]))
+                f.create_dataset("kind", data=np.asarray(state["kind"]))
+                f.attrs["split"], f.attrs["merged"] = int(state["split"]), int(state["merged"])
+                f.attrs["next_remesh"] = float(state["next_remesh"])
+
+
+def load_checkpoint(path, key, n=None):
+    """The state saved for this run key, or None (no file, another run's, one of another
+    particle count n, or unreadable)."""
+    import h5py
+    if not path.exists():
+        return None
+    try:
+        with h5py.File(path, "r") as f:
+            if f.attrs.get("run_key") != key:
+                return None
+            if n is not None and f["x"].shape[0] != n:
+                return None
+            st = {k: f[k][:] for k in STATE_FIELDS + ("force_time", "force")}
+            st.update(time=float(f.attrs["time"]), steps=int(f.attrs["steps"]),
+                      wall_time=float(f.attrs["wall_time"]), area_range=tuple(f.attrs["area_range"]))
+            if "mass" in f:
+                st.update(mass=f["mass"][:], kind=f["kind"][:], split=int(f.attrs["split"]),
+                          merged=int(f.attrs["merged"]), next_remesh=float(f.attrs["next_remesh"]))
+            return st
+    except (OSError, KeyError):
+        return None
+
+
+def run_key(case, fs, alpha, periods):
+    # the case hash covers the case's settings (forced_heave.wall_force among them), with the
+    # body lattice the run uses (--body-refine or the case's): at dp it drops out of the hash,
+    # so runs from before body_refine keep their keys. A set-up that leaves out fluid rows on a
+    # flat face (geometry._clear_of_flat_faces, added later) adds their number, so a stored run or
+    # checkpoint of the earlier set-up is not taken for it; every other key stays as it was.
+    # (and, the same way, the ring splitting and merging it uses: off drops out of the hash)
+    ran = dataclasses.replace(case, forced_heave=dataclasses.replace(case.forced_heave, body_refine=fs.body_refine,
+                                                                     axi_remesh=fs.remesh))
+    fields = {"case": ran.hash, "dim": fs.dim_label, "dp": fs.dp, "quarter": fs.quarter,
+              "omega": fs.omega, "a": fs.amplitude, "alpha": alpha, "periods": periods,
+              "boundary": fs.settings.boundary}
+    if fs.cleared:
+        fields["cleared"] = fs.cleared
+    if fs.axisymmetric and applied_alpha(case, alpha) < fs.settings.axis_alpha:
+        # the near-axis viscosity floor acts (the inviscid run): not the run of earlier versions
+        fields["axis_alpha"] = fs.settings.axis_alpha
+    payload = json.dumps(fields, sort_keys=True)
+    return hashlib.sha256(payload.encode()).hexdigest()[:16]
+
+
+def cached_run(path, key):
+    """The series of the finished run stored at `path` under `key`, or None."""
+    import h5py
+    if not path.exists():
+        return None
+    try:
+        with h5py.File(path, "r") as f:
+            if "result" not in f or f["result"].attrs.get("run_key") != key:
+                return None
+            # a list is written as a dataset of /result (io._write_group); files from before
+            # the area monitor have none
+            ar = f["result"]["particle_area_range"][()] if "particle_area_range" in f["result"] else None
+            return {k: f["series"][k][:] for k in ("time", "force", "heave", "velocity")} | {
+                "wall_time": float(f["result"].attrs["wall_time_s"]), "steps": int(f["result"].attrs["steps"]),
+                "area_range": tuple(float(v) for v in ar) if ar is not None else (1.0, 1.0),
+                "split": int(f["result"].attrs.get("rings_split", 0)),
+                "merged": int(f["result"].attrs.get("rings_merged", 0)),
+                "particles_end": int(f["result"].attrs.get("particles_end", f["meta"].attrs["particles"]
+                                                           if "meta" in f else 0))}
+    except OSError:
+        return None
+

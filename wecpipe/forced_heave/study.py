@@ -1,0 +1,278 @@
+"""`wecpipe forced-heave`: the study of one case over its resolutions (the CLI only parses options).
+
+Each SPH run is written to its own HDF5 file when it finishes (atomically); a
+repeated command (a sweep interrupted by Ctrl-C, say) reads the finished runs
+back instead of repeating them, keyed by the case hash and the run settings.
+A run in progress saves its state to a checkpoint file beside it (OUT/.NAME.checkpoint.h5,
+atomically, every store.CHECKPOINT_EVERY seconds or --checkpoint-every, and on Ctrl-C); the repeated command
+continues an unfinished run from there. The checkpoint goes once the run's file is written.
+"""
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+
+import click
+import numpy as np
+
+from .. import io
+from ..cases import ForcedHeave, load_case
+from ..errors import InputError, SimulationError
+from . import checks, experiment, geometry, output, store
+from .analysis import analyse_series
+from .output import echo
+
+# published values of SPEC section 1 (for plots and the note, not used in any computation)
+PUBLISHED_CD = {"sphere": 0.78, "cylinder1": 1.65, "cylinder2": 1.50}
+
+
+def _floats(text, option):
+    try:
+        vals = [float(v) for v in str(text).split(",") if v.strip()]
+    except ValueError:
+        raise InputError(f"{option} = {text!r}: must be a comma-separated list of numbers") from None
+    if not vals or any(not v > 0 for v in vals):
+        raise InputError(f"{option} = {text!r}: every value must be > 0")
+    return vals
+
+
+
+
+def one_run(case, fs, alpha, periods, out, tag, as_json, verbose, checkpoint_every=None):
+    """Run (or read back) one SPH forced-heave run; returns (series dict, from_cache)."""
+    key = store.run_key(case, fs, alpha, periods)
+    path = out / f"{case.name}_fh_{tag}.h5" if out else None
+    if path is not None:
+        cached = store.cached_run(path, key)
+        if cached is not None:
+            echo(f"  {tag}: finished run found in {path}, not repeated", as_json)
+            return cached, None, path
+    import time as _t
+    t0 = _t.perf_counter()
+    t_end = periods * 2 * math.pi / fs.omega
+
+    ckpt = store.checkpoint_path(path) if path is not None else None
+    # a run that splits and merges rings changes its particle count: the key alone identifies it
+    resume = store.load_checkpoint(ckpt, key, None if fs.remesh else fs.particles.n) if ckpt is not None else None
+    if resume is not None:
+        echo(f"  {tag}: continuing from the checkpoint at t = {resume['time']:.4g} s ({ckpt})", as_json)
+    t_start = resume["time"] if resume is not None else 0.0   # the ETA counts from here
+
+    def progress(sim, rate, _eta):
+        el = _t.perf_counter() - t0
+        eta = (t_end - sim.time) * el / max(sim.time - t_start, 1e-12)
+        click.echo(f"\r  {tag}: t = {sim.time:.3f} / {t_end:.3f} s, {rate:.0f} steps/s, ETA {eta:.0f} s   ",
+                   err=True, nl=False)
+    fs_run = dataclasses.replace(fs, settings=dataclasses.replace(fs.settings, alpha=store.applied_alpha(case, alpha)))
+    saver = (lambda st: store.save_checkpoint(ckpt, key, st)) if ckpt is not None else None
+    try:
+        r = experiment.run(fs_run, periods, progress=progress, resume=resume, checkpoint=saver,
+                       checkpoint_every=store.CHECKPOINT_EVERY if checkpoint_every is None else checkpoint_every)
+    except RuntimeError as exc:
+        click.echo("", err=True)
+        kept = f"; the last checkpoint stays in {ckpt}" if ckpt is not None and ckpt.exists() else ""
+        raise SimulationError(f"{tag}: {exc}; no result was written for this run{kept}"
+                              + (" (earlier runs of a sweep stay)" if out else "")) from None
+    click.echo("", err=True)
+    if r.interrupted:
+        if ckpt is not None:
+            echo(f"  {tag}: stopped at t = {r.time[-1] if len(r.time) else 0.0:.4g} s; the state is saved in {ckpt} "
+                  "and the same command continues from it", as_json)
+        raise KeyboardInterrupt
+    series = {"time": r.time, "force": r.force, "heave": r.heave, "velocity": r.velocity,
+              "wall_time": r.wall_time, "steps": r.steps, "area_range": tuple(r.area_range),
+              "split": r.split, "merged": r.merged, "particles_end": r.particles_end}
+    if fs.axisymmetric and not 0.5 <= r.area_range[0] <= r.area_range[1] <= 2.0:
+        echo(f"  {tag}: warning: fluid particle areas V/dp^2 reached [{r.area_range[0]:.2f}, {r.area_range[1]:.2f}], "
+              "outside [0.5, 2] (radial drift of rings, docs/method.md section 5b): results near the axis are suspect"
+              + ("" if fs.remesh else "; --remesh splits and merges rings to hold them in the band"), as_json)
+    return series, r.snapshot, path
+
+
+
+
+def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33_source, n_periods, boundary,
+            body_refine=None, remesh=None, checkpoint_every=None,
+            quarter, dim, dp_sweep, d_over_dp_sweep, bem_file, out, as_json, verbose):
+    case = load_case(case_path)
+    fh = case.forced_heave
+    # the geometry: --dim / --axisymmetric, else the case's forced_heave.dim ("2", "3" or "axi")
+    dim = fh.dim if dim is None else dim
+    dim = dim if dim == "axi" else int(dim)
+    if dp is not None and d_over_dp is not None:
+        raise InputError("--dp and --d-over-dp: give one of them, not both")
+    if checkpoint_every is not None and not (math.isfinite(checkpoint_every) and checkpoint_every >= 1.0):
+        raise InputError(f"--checkpoint-every = {checkpoint_every:g}: must be a number of seconds >= 1")
+    if checkpoint_every is not None and out is None:
+        raise InputError(f"--checkpoint-every = {checkpoint_every:g} without --out: a run saves its state only "
+                         "in its output folder; add --out DIR")
+    if remesh and dim != "axi":
+        raise InputError(f"--remesh with --dim {dim}: splitting and merging of rings is for --axisymmetric only "
+                         "(2D and 3D particles keep their area)")
+    if dp_sweep and d_over_dp_sweep:
+        raise InputError("--dp-sweep and --d-over-dp-sweep: give one of them, not both")
+    for option, v in (("--dp", dp), ("--d-over-dp", d_over_dp)):
+        if v is not None and not v > 0:   # also catches NaN
+            raise InputError(f"{option} = {v:g}: must be > 0")
+    if alpha is not None and not 0 <= alpha <= 1:
+        raise InputError(f"--alpha = {alpha:g}: must be in [0, 1]")
+    periods = fh.periods if n_periods is None else n_periods
+    n_analysis = min(fh.analysis_periods, periods - 1)
+    if periods < 2:
+        raise InputError(f"--periods = {periods}: must be >= 2 (the first period is the ramp)")
+    if dp_sweep:
+        resolutions = [("dp", v) for v in _floats(dp_sweep, "--dp-sweep")]
+    elif d_over_dp_sweep:
+        resolutions = [("d_over_dp", v) for v in _floats(d_over_dp_sweep, "--d-over-dp-sweep")]
+    elif dp is not None:
+        resolutions = [("dp", dp)]
+    else:
+        resolutions = [("d_over_dp", d_over_dp if d_over_dp is not None else fh.d_over_dp)]
+    visc_alpha = 0.0 if inviscid else (fh.alpha if alpha is None else alpha)
+    if b33_source is None:
+        b33_source = "inviscid" if dim == 2 else "bem"
+    if dim == 2 and b33_source == "bem" and not inviscid:
+        raise InputError("--b33 = bem: BEM coefficients are three-dimensional; a 2D section needs --b33 inviscid")
+    # validate every resolution before running any (nothing half-done on bad input)
+    setups = []
+    for kind, v in resolutions:
+        kw = {"dp": v} if kind == "dp" else {"d_over_dp": v}
+        setups.append(geometry.setup(case, dim=dim, quarter=quarter, amplitude=amplitude, period=period,
+                                   boundary=boundary, body_refine=body_refine, remesh=remesh, **kw))
+    b33_bem = a33_bem = None
+    coeffs = None
+    if dim != 2:   # 3D and axisymmetric: the whole body, as the BEM sees it
+        from .. import hydro
+        coeffs, _ = hydro.load_coefficients(case, bem_file)
+        try:
+            a33_bem, b33_bem, _fe = coeffs.at(np.array([setups[0].omega]))
+            a33_bem, b33_bem = float(a33_bem[0]), float(b33_bem[0])
+        except InputError:
+            if b33_source == "bem" and not inviscid:
+                raise
+    rows = []
+    for fs in setups:
+        d_dp = case.body.diameter / fs.dp
+        kind = ("axisymmetric (r, z)" if fs.axisymmetric else
+                f"{fs.dim}D {'quarter' if fs.quarter and fs.dim == 3 else ('half' if fs.quarter else 'full')}")
+        echo(f"{case.name}: {kind} tank, "
+              f"dp = {fs.dp:.4g} m (D/dp = {d_dp:.3g}), {fs.counts['total']} particles "
+              f"({fs.counts['fluid']} fluid, {fs.counts['body']} body); tank {'radius' if fs.axisymmetric else 'half-width'} "
+              f"{fs.half_width:.3g} m "
+              f"(wavelength {fs.wavelength:.3g} m), depth {fs.depth:.3g} m; body volume on the lattice "
+              f"{fs.body_volume:.4g} vs exact {fs.body_volume_exact:.4g} "
+              f"({100 * (fs.body_volume / fs.body_volume_exact - 1):+.1f} %)", as_json)
+        bad = {k: v for k, v in fs.offsets.items() if v > 0.25}
+        if bad:
+            what = " and ".join(f"its {k} {v:.2f} dp" for k, v in bad.items())
+            echo(f"  warning: the body is off the lattice: {what} from midway between lattice lines (0 is "
+                  "aligned, 0.5 puts fluid on the surface; whole R/dp, (depth - draft)/dp and depth/dp align them): "
+                  "A33, B33 and Cd carry that offset (docs/forced-heave.md, 'Resolution')", as_json)
+        if fs.cleared:
+            echo(f"  {fs.cleared} fluid lattice points on a flat face of the body left out (they would start among "
+                  "the finer body's particles; docs/validation.md, 'Wall roughness')", as_json)
+        if fs.axisymmetric:
+            echo("  warning: the axisymmetric mode is experimental (docs/axisymmetric.md): checked on the "
+                  "inviscid hemisphere (A33, B33 within 2 % of Capytaine at D/dp = 50) and on cylinder2, whose Cd "
+                  "converged at order about 2 to 1.20 +- 0.05, with D/dp = 50 about 7 % above the limit "
+                  "(the default tank's differs from the earlier tank's by 0.01 at D/dp = 50, 0.02 at 40, 0.04 at 30; cylinder1's, at KC 0.57, "
+                  "moved by a third with the tank: not yet converged; docs/validation.md, 'Tank size'); particle areas drift "
+                  "without --remesh; --d-over-dp-sweep estimates the discretisation error of your body's Cd; "
+                  "cases/cylinder2_axi.toml's [forced_heave] runs D/dp = 50 in about a third of the steps, for bodies "
+                  "whose Cd outweighs the radiation damping (docs/axisymmetric.md, 'A Cd in under an hour')", as_json)
+        back = geometry.return_times(fs, case.body.radius)
+        zone_wl = fs.damping_length / fs.wavelength
+        share = checks.radiation_share(case, fs, b33_bem)   # weighs both the short zone and a low c0
+        if zone_wl < 0.99 and back["zone"] < periods:
+            how = ("" if share is None else
+                   f"; how far it moves Cd scales with B33 (BEM) over the drag's equivalent linear damping "
+                   f"(4/3 pi) rho Cd_case A omega a, here {share:.2g}: with half a wavelength cylinder2's Cd (0.17) "
+                   "moved by 0.01 to 0.04, cylinder1's (1.7) by a third")
+            echo(f"  warning: the damping zone is {zone_wl:.2g} wavelengths long: the part of the radiated wave it "
+                  f"reflects is back at the body after {back['zone']:.1f} periods, within the {periods} simulated, and "
+                  f"moves the analysed force{how}; "
+                  "forced_heave.damping_wavelengths >= 1 is the default (docs/validation.md, 'Tank size')", as_json)
+        slow = checks.sound_speed_warning(case, fs)
+        if slow:
+            echo("  warning: " + slow, as_json)
+        radiating = checks.low_c0_radiation_warning(case, share)
+        if radiating:
+            echo("  warning: " + radiating, as_json)
+        tag = (f"axi_dodp{d_dp:.4g}" if fs.axisymmetric else f"{fs.dim}d_dodp{d_dp:.4g}_{'q' if fs.quarter else 'f'}")
+        if fs.body_refine != ForcedHeave.body_refine:   # a body lattice other than the default's
+            tag += f"_body{fs.body_refine}"
+        if fs.remesh:
+            tag += "_remesh"
+        main_tag = tag + ("_inviscid" if visc_alpha == 0 else f"_alpha{visc_alpha:g}")
+        series, snap, path = one_run(case, fs, visc_alpha, periods, out, main_tag, as_json, verbose,
+                                      checkpoint_every)
+        b33_for_cd = None
+        inv_series = None
+        if visc_alpha > 0:
+            if b33_source == "bem":
+                b33_for_cd = b33_bem
+            else:
+                inv_series, _, inv_path = one_run(case, fs, 0.0, periods, out, tag + "_inviscid", as_json, verbose,
+                                                      checkpoint_every)
+                fit_inv, co_inv = analyse_series(case, fs, inv_series, n_analysis, None)
+                b33_for_cd = co_inv.radiation_damping
+                if out:
+                    output.write_run(case, fs, inv_series, None, co_inv, fit_inv,
+                               0.0, periods, n_analysis, None, out, tag + "_inviscid", as_json, a33_bem, b33_bem)
+        fit, co = analyse_series(case, fs, series, n_analysis, b33_for_cd)
+        row = {"case": case.name, "amplitude": fs.amplitude, "period": 2 * math.pi / fs.omega, "dp": fs.dp,
+               "d_over_dp": d_dp, "dim": fs.dim_label, "quarter": fs.quarter,
+               "axisymmetric": fs.axisymmetric, "alpha": visc_alpha,
+               "added_mass": co.added_mass, "radiation_damping": co.radiation_damping,
+               "drag_coefficient": co.drag_coefficient, "b33_for_cd": b33_for_cd,
+               "b33_source": b33_source if visc_alpha > 0 else None,
+               "kc": fs.kc, "spread": co.spread,
+               "per_period": co.per_period, "particles": fs.counts["total"], "wall_time_s": series["wall_time"],
+               "steps": series["steps"], "periods": periods, "analysis_periods": n_analysis,
+               "particle_area_range": list(series["area_range"]),
+               "body_volume": fs.body_volume, "body_volume_exact": fs.body_volume_exact,
+               "tank": {"half_width": fs.half_width, "depth": fs.depth, "wavelength": fs.wavelength,
+                        "damping_length": fs.damping_length, "return_periods": back},
+               "lattice_offsets": fs.offsets, "fluid_left_out": fs.cleared, "wall_force": fs.settings.wall_force,
+               "body_refine": fs.body_refine, "remesh": fs.remesh,
+               "axis_alpha": fs.settings.axis_alpha if fs.axisymmetric else None,
+               "c0": fs.settings.c0, "delta": fs.settings.delta,
+               "alpha_applied": store.applied_alpha(case, visc_alpha),
+               "rings_split": series["split"], "rings_merged": series["merged"],
+               "particles_end": series["particles_end"],
+               "bem_added_mass": a33_bem, "bem_radiation_damping": b33_bem,
+               "published_cd": PUBLISHED_CD.get(case.name)}
+        if inv_series is not None:
+            row["inviscid"] = {"added_mass": co_inv.added_mass, "radiation_damping": co_inv.radiation_damping,
+                               "spread": co_inv.spread, "wall_time_s": inv_series["wall_time"]}
+        if out:
+            output.write_run(case, fs, series, snap, co, fit, visc_alpha, periods, n_analysis, row, out, main_tag, as_json,
+                       a33_bem, b33_bem)
+        rows.append(row)
+        if not as_json:
+            cd = "" if co.drag_coefficient is None else (
+                f", Cd = {co.drag_coefficient:.4g} +- {co.spread['drag_coefficient']:.2g} (B33 from {b33_source} "
+                f"= {b33_for_cd:.4g} N s/m)")
+            unit = "" if fs.three_dimensional_force else " per m"
+            click.echo(f"  A33 = {co.added_mass:.4g} +- {co.spread['added_mass']:.2g} kg{unit}, "
+                       f"B33 = {co.radiation_damping:.4g} +- {co.spread['radiation_damping']:.2g} N s/m{unit}{cd}, "
+                       f"KC = {row['kc']:.3g}; {series['wall_time']:.0f} s wall")
+            if a33_bem is not None:
+                click.echo(f"  BEM: A33 = {a33_bem:.4g} kg, B33 = {b33_bem:.4g} N s/m")
+    extrapolation = output.richardson_lines(rows, case.body.diameter, "" if setups[0].three_dimensional_force else " per m", as_json)
+    if out and len(rows) > 1:
+        from .. import plots
+        fig = plots.convergence_figure(rows, {"added_mass": a33_bem, "radiation_damping": b33_bem,
+                                              "drag_coefficient": PUBLISHED_CD.get(case.name)},
+                                       {k: v["extrapolated"] for k, v in (extrapolation or {}).items()})
+        p = out / f"{case.name}_fh_convergence.png"
+        io.save_figure(fig, p)
+        plots.close(fig)
+        io.write_json(out / f"{case.name}_fh_convergence.json",
+                      {"runs": rows, **({"richardson": extrapolation} if extrapolation else {})})
+        echo(f"wrote {p}", as_json)
+        echo(f"wrote {out / f'{case.name}_fh_convergence.json'}", as_json)
+    if as_json:
+        click.echo(json.dumps(io.to_jsonable(rows[0] if len(rows) == 1 else
+                                             {"runs": rows, **({"richardson": extrapolation} if extrapolation else {})})))
