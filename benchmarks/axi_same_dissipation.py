@@ -28,7 +28,8 @@ import time
 import numpy as np
 from _common import ROOT, merge_rows, read, update
 
-from wecpipe import forced_heave as forced, hydro
+from wecpipe import forced_heave as forced
+from wecpipe.bem import hydro
 from wecpipe.cases import load_case
 
 NAME = "axi_same_dissipation"

@@ -13,7 +13,8 @@ import numpy as np
 
 from _common import ROOT, best_of, write
 
-from wecpipe import hydro, sweeps
+from wecpipe.bem import hydro
+from wecpipe.models import sweeps
 from wecpipe.cases import load_case
 
 case = load_case(ROOT / "cases" / "cylinder2.toml")

@@ -45,7 +45,7 @@ from hemisphere_energy_axisymmetric import PERIOD, first_harmonic
 from scipy.integrate import quad
 
 from wecpipe import cases, forced_heave as forced
-from wecpipe.freqdomain import wavenumber
+from wecpipe.models.freqdomain import wavenumber
 
 NAME = "energy_budget_2d"
 GAUGES = np.array([3.0, 4.0, 5.0, 6.0, 7.0, 8.0])

@@ -51,7 +51,7 @@ def capytaine_reference(case, depth):
     """A33, B33 and the complex radiated elevation at GAUGES per unit heave displacement, on the
     mesh wecpipe's BEM uses for the case (hydro.body_mesh), solved at the tank's depth."""
     import capytaine as cpt
-    from wecpipe import hydro
+    from wecpipe.bem import hydro
     cpt.set_logging("WARNING")
     rho, g = case.water.density, case.water.gravity
     mesh, lid = hydro.body_mesh(case)

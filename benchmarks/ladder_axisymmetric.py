@@ -30,7 +30,7 @@ the cost extrapolation uses the default K = 2 rows. A row run with --shared-cpu 
 job) carries shared_cpu: its wall time is not a timing and the extrapolation leaves it out.
 Once a case has three default runs (the case's form and sound speed, body at dp/2, 3 periods), the
 three finest give a Richardson extrapolation of Cd and its grid convergence index
-(wecpipe.convergence), printed with the recommended Cd and stored under "convergence".
+(wecpipe.analysis.convergence), printed with the recommended Cd and stored under "convergence".
 Writes benchmarks/ladder_axisymmetric.json.
 """
 from __future__ import annotations
@@ -46,7 +46,8 @@ from pathlib import Path
 import numpy as np
 from _common import HERE, ROOT, CliFailed, cli_json, locked, write
 
-from wecpipe import forced_heave as forced, hydro
+from wecpipe import forced_heave as forced
+from wecpipe.bem import hydro
 from wecpipe.cases import load_case
 from wecpipe.io import to_jsonable
 
@@ -187,13 +188,13 @@ def ladder_rows(rows, name):
 
 def convergence(rows):
     """Richardson extrapolation and GCI of Cd over the three finest default runs of each case
-    (wecpipe.convergence) of one duration (ladder_rows: the longest with three), with the finest
+    (wecpipe.analysis.convergence) of one duration (ladder_rows: the longest with three), with the finest
     run's per-period spread beside it; None for a case with fewer than three. `finest` is the
     finest run's Cd, `uncertainty` the GCI band (or half the range where no order is measured)
     and the per-period spread added in quadrature: what a run at that resolution gives, and how
     far from the limit it may be. The Cd wecpipe recommends weighs these rows with the other
     tank's ladder (docs/axisymmetric.md)."""
-    from wecpipe.convergence import richardson
+    from wecpipe.analysis.convergence import richardson
     out = {}
     for name in REFERENCE:
         periods, use = ladder_rows(rows, name)

@@ -10,9 +10,10 @@ import numpy as np
 
 from _common import HERE, ROOT, write
 
-from wecpipe import freqdomain as fd
-from wecpipe import hydro, sweeps
-from wecpipe import timedomain as td
+from wecpipe.models import freqdomain as fd
+from wecpipe.bem import hydro
+from wecpipe.models import sweeps
+from wecpipe.models import timedomain as td
 from wecpipe.cases import load_case
 
 case = load_case(ROOT / "cases" / "cylinder2.toml")

@@ -51,7 +51,7 @@ def cyl_case():
 
 @pytest.fixture(scope="session")
 def cyl_coeffs(cyl_case):
-    from wecpipe import hydro
+    from wecpipe.bem import hydro
     coeffs, _ = hydro.bem(cyl_case)
     return coeffs
 
@@ -59,13 +59,13 @@ def cyl_coeffs(cyl_case):
 @pytest.fixture(scope="session")
 def cyl_nc(cyl_case, cyl_coeffs, tmp_path_factory):
     """The cached Capytaine NetCDF of the coarse cylinder."""
-    from wecpipe import hydro
+    from wecpipe.bem import hydro
     return hydro.bem(cyl_case)[1]["path"]
 
 
 def synthetic_hydro(omega, cd=0.0, height=0.15, waves=True):
     """A Hydro with smooth made-up coefficients of cylinder2's size (no BEM)."""
-    from wecpipe import freqdomain as fd
+    from wecpipe.models import freqdomain as fd
     omega = np.asarray(omega, float)
     m = 19.79
     a = 6.0 + 2.0 / (1 + omega ** 2)

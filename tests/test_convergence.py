@@ -1,8 +1,8 @@
-"""Richardson extrapolation and GCI of a resolution study (wecpipe.convergence)."""
+"""Richardson extrapolation and GCI of a resolution study (wecpipe.analysis.convergence)."""
 import numpy as np
 import pytest
 
-from wecpipe.convergence import SAFETY, richardson
+from wecpipe.analysis.convergence import SAFETY, richardson
 
 
 @pytest.mark.parametrize("h, p", [((0.01, 0.02, 0.04), 2.0),          # refinement ratio 2

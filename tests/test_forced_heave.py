@@ -436,7 +436,7 @@ def _radiated_over_input_power(wall_force, refine=1):
     # P_in = <-F v> against the energy flux of the two radiated waves, 2 x 1/2 rho g |eta_1|^2 c_g,
     # |eta_1| the first harmonic of the surface (water column from the particle areas) at
     # x = 5-8 m, past the evanescent modes and before the damping zone (at 9.5 m)
-    from wecpipe.freqdomain import wavenumber
+    from wecpipe.models.freqdomain import wavenumber
     case = parse_case(CIRCLE.format(wall_force=wall_force, refine=refine), "circle2d.toml")
     fs = forced.setup(case, dim=2, quarter=True)
     gauges = np.array([5.0, 6.0, 7.0, 8.0])
@@ -503,7 +503,7 @@ def test_sigterm_stops_a_run_like_ctrl_c_and_keeps_its_state(tmp_path):
 
 def test_resolution_sweep_reports_richardson_extrapolation(tmp_path):
     # a sweep of three resolutions writes one row per run, the convergence figure and JSON, and
-    # the Richardson estimate of each coefficient over the three (wecpipe.convergence, whose
+    # the Richardson estimate of each coefficient over the three (wecpipe.analysis.convergence, whose
     # arithmetic tests/test_convergence.py checks): its values are the runs' own and its band
     # is the GCI band or, without a measured order, half the range
     out = tmp_path / "o"
@@ -609,7 +609,7 @@ def test_radiation_share_is_b33_over_the_drag_damping_that_fh4_reads():
     # BEM B33 at the forcing period: 3.971 and 44.88 kg/s, cases/*.toml).
     from types import SimpleNamespace
 
-    from wecpipe import fourier
+    from wecpipe.analysis import fourier
     from wecpipe.forced_heave import checks
     for name, b33, expect in (("cylinder2", 3.971, 0.17), ("cylinder1", 44.88, 1.7)):
         case = load_case(ROOT / "cases" / f"{name}.toml")

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from wecpipe import fourier
+from wecpipe.analysis import fourier
 from wecpipe.errors import InputError
 
 W, A, RHO, G, AREA = 2 * np.pi / 1.2, 0.1, 1000.0, 9.81, np.pi * 0.15 ** 2

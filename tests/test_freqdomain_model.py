@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from wecpipe import freqdomain as fd
+from wecpipe.models import freqdomain as fd
 from wecpipe.errors import ConvergenceError
 
 from conftest import synthetic_hydro

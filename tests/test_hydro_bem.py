@@ -4,8 +4,8 @@ import math
 import numpy as np
 import pytest
 
-from wecpipe import freqdomain as fd
-from wecpipe import hydro
+from wecpipe.models import freqdomain as fd
+from wecpipe.bem import hydro
 from wecpipe.cases import parse_case
 from wecpipe.errors import InputError
 

@@ -5,9 +5,9 @@ import numpy as np
 import pytest
 
 from wecpipe import _core
-from wecpipe import freqdomain as fd
-from wecpipe import sweeps
-from wecpipe import timedomain as td
+from wecpipe.models import freqdomain as fd
+from wecpipe.models import sweeps
+from wecpipe.models import timedomain as td
 
 
 def test_kernel_transforms_back_to_coefficients(cyl_case, cyl_coeffs):

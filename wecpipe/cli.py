@@ -102,9 +102,9 @@ def _load(case_path):
 
 
 def _coeffs(case, bem_file, verbose, as_json):
-    from . import hydro
+    from .bem import hydro
     if verbose or bem_file is None:
-        from .hydro import cache_path
+        from .bem.hydro import cache_path
         if bem_file is None:
             p = cache_path(case)
             if not p.exists():
@@ -135,7 +135,7 @@ def bem(case, periods, export, no_cache, bem_file, out, as_json, verbose):
     Example: wecpipe bem cases/cylinder2.toml --periods 0.8:2.5:10 --json
     """
     import numpy as np
-    from . import hydro
+    from .bem import hydro
     from .cases import parse_range
     c = _load(case)
     rng = parse_range(periods, "--periods", unit="s", positive=True) if periods else None
@@ -188,7 +188,7 @@ def rao(case, height, cd, periods, b_pto, methods, bem_file, out, as_json, verbo
     Example: wecpipe rao cases/cylinder2.toml --height 0.08 --cd 1.5 --periods 0.6:3:60 --out results/rao
     """
     import numpy as np
-    from . import sweeps
+    from .models import sweeps
     from .cases import parse_range
     c = _load(case)
     h = c.waves.height if height is None else height
@@ -254,7 +254,7 @@ def power_sweep(case, height, period, pto, cd, rng, methods, bem_file, out, as_j
     Example: wecpipe power-sweep cases/cylinder2.toml --pto coulomb --range 0:16:161 --out results/p
     """
     import numpy as np
-    from . import sweeps
+    from .models import sweeps
     from .cases import parse_range
     c = _load(case)
     h = c.waves.height if height is None else height
@@ -329,8 +329,8 @@ def timeseries(case, height, period, pto, b_pto, cd, n_periods, bem_file, out, a
     Example: wecpipe timeseries cases/cylinder2.toml --pto coulomb --b-pto 8 --out results/ts
     """
     import numpy as np
-    from . import timedomain as td
-    from . import sweeps, freqdomain as fd
+    from .models import timedomain as td
+    from .models import sweeps, freqdomain as fd
     c = _load(case)
     h = c.waves.height if height is None else height
     t = c.waves.period if period is None else period

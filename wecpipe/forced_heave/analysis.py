@@ -3,7 +3,7 @@ recorded force and what they give, A33, B33, Cd and KC.
 """
 from __future__ import annotations
 
-from .. import fourier
+from ..analysis import fourier
 from ..cases import Case
 from .experiment import ForcedHeaveRun
 

@@ -28,7 +28,7 @@ import numpy as np
 
 from .. import sph
 from ..cases import Case, CaseError
-from ..freqdomain import wavenumber
+from ..models.freqdomain import wavenumber
 
 MAX_PARTICLES = 3e7   # about 3 GB of particle arrays and neighbour grid: beyond that, refuse
 

@@ -6,7 +6,8 @@ from __future__ import annotations
 import click
 import numpy as np
 
-from .. import fourier, io
+from ..analysis import fourier
+from .. import io
 from .store import checkpoint_path, run_key
 
 
@@ -16,10 +17,10 @@ def echo(msg, as_json):
 
 
 def richardson_lines(rows, diameter, per, as_json):
-    """Richardson extrapolation and GCI (wecpipe.convergence) of A33, B33 and Cd over the three
+    """Richardson extrapolation and GCI (wecpipe.analysis.convergence) of A33, B33 and Cd over the three
     finest runs of a sweep of at least three resolutions; None for fewer. Printed one line per
     coefficient, and returned for the JSON."""
-    from ..convergence import richardson
+    from ..analysis.convergence import richardson
     spacings = {r["dp"] for r in rows}
     if len(spacings) < 3:
         return None

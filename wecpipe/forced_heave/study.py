@@ -143,7 +143,7 @@ def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33
     b33_bem = a33_bem = None
     coeffs = None
     if dim != 2:   # 3D and axisymmetric: the whole body, as the BEM sees it
-        from .. import hydro
+        from ..bem import hydro
         coeffs, _ = hydro.load_coefficients(case, bem_file)
         try:
             a33_bem, b33_bem, _fe = coeffs.at(np.array([setups[0].omega]))

@@ -25,8 +25,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .cases import Case
-from .errors import InputError
+from ..cases import Case
+from ..errors import InputError
 
 BEM_FORMAT_VERSION = 1   # bump when the mesh or solve recipe changes: invalidates the cache
 

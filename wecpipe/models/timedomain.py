@@ -20,8 +20,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import freqdomain as fd
-from .cases import Case
-from .hydro import HydroCoefficients
+from ..cases import Case
+from ..bem.hydro import HydroCoefficients
 
 
 @dataclass(frozen=True)
@@ -136,7 +136,7 @@ def simulate(case: Case, coeffs: HydroCoefficients, omega, height, cd, *, pto="l
     setting : float
         PTO damping [N s/m] (linear) or Coulomb force [N].
     """
-    from . import _core
+    from .. import _core
     tdc = case.time_domain
     periods = periods or tdc.periods
     spp = steps_per_period or tdc.steps_per_period

@@ -9,9 +9,9 @@ from __future__ import annotations
 import numpy as np
 
 from . import freqdomain as fd
-from .cases import Case
-from .errors import InputError
-from .hydro import HydroCoefficients
+from ..cases import Case
+from ..errors import InputError
+from ..bem.hydro import HydroCoefficients
 
 METHODS = ("fd", "td")
 

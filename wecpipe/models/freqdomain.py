@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import ConvergenceError
+from ..errors import ConvergenceError
 
 DESCRIBING_FACTOR = 8.0 / (3.0 * np.pi)   # first harmonic of v|v| for v = V cos(wt): (8/3pi) V^2
 TOL = 1e-10                               # SPEC: relative tolerance on |xi_hat|
