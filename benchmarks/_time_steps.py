@@ -16,7 +16,7 @@ import sys
 import time
 
 from wecpipe import sph
-from wecpipe.simulate import build_particles, load_sph_case, parse_sph_case
+from wecpipe.sph.simulate import build_particles, load_sph_case, parse_sph_case
 
 
 def main():

@@ -29,7 +29,8 @@ core = glob.glob(sys.argv[1] + "/_core*.so")[0]
 spec = importlib.util.spec_from_file_location("wecpipe._core", core)
 mod = importlib.util.module_from_spec(spec); spec.loader.exec_module(mod); sys.modules["wecpipe._core"] = mod
 import numpy as np
-from wecpipe import cases, forced_heave as forced, simulate, sph
+from wecpipe import cases, forced_heave as forced, sph
+from wecpipe.sph import simulate
 work, steps = sys.argv[2], int(sys.argv[3])
 if work == "dambreak3d":
     c = simulate.load_sph_case("cases/dambreak3d.toml")

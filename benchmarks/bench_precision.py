@@ -14,7 +14,7 @@ import numpy as np
 from _common import ROOT, write
 
 from wecpipe import sph
-from wecpipe.simulate import build_particles, load_sph_case
+from wecpipe.sph.simulate import build_particles, load_sph_case
 
 
 def errors(sim, gravity):

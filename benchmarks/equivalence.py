@@ -56,7 +56,8 @@ def _sph_record(sim, steps, bodies=0):
 
 
 def dambreak(path, steps, **over):
-    from wecpipe import simulate, sph
+    from wecpipe import sph
+    from wecpipe.sph import simulate
     case = simulate.load_sph_case(ROOT / path)
     ps = simulate.build_particles(case)
     st = sph.SolverSettings(**{**case.settings.__dict__, **over})

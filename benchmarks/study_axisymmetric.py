@@ -18,7 +18,7 @@ import argparse
 from _common import write
 from ladder_axisymmetric import one
 
-from wecpipe import axiverify
+from wecpipe.sph import axiverify
 
 
 def still(quick):

@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 from click.testing import CliRunner
 
-from wecpipe import axiverify, forced_heave as forced, sph
+from wecpipe import forced_heave as forced, sph
+from wecpipe.sph import axiverify
 from wecpipe.forced_heave import experiment
 from wecpipe.cases import CaseError, load_case, parse_case
 from wecpipe.cli import cli

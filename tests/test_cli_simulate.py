@@ -8,7 +8,7 @@ import pytest
 from click.testing import CliRunner
 
 from wecpipe.cli import cli
-from wecpipe.simulate import load_sph_case, parse_sph_case
+from wecpipe.sph.simulate import load_sph_case, parse_sph_case
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -106,7 +106,7 @@ def test_interrupted_run_keeps_its_data_and_resumes(tmp_path, monkeypatch):
     # a Ctrl-C during the run (here raised from a gauge callback at t > 0.03 s) leaves the
     # HDF5 file with its snapshots and no /result; --resume continues from the last snapshot
     # and ends where an uninterrupted run ends (round-off of the summation order only)
-    import wecpipe.simulate as simmod
+    import wecpipe.sph.simulate as simmod
     case = tmp_path / "tiny.toml"
     case.write_text(TINY)
     ref = CliRunner().invoke(cli, ["simulate", str(case), "--out", str(tmp_path / "ref"), "-q", "--no-vtk"])

@@ -1,4 +1,4 @@
-"""Splitting and merging of fluid rings in the axisymmetric mode (wecpipe.remesh, SPEC section 5b)."""
+"""Splitting and merging of fluid rings in the axisymmetric mode (wecpipe.sph.remesh, SPEC section 5b)."""
 import dataclasses
 import json
 import math
@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 from click.testing import CliRunner
 
-from wecpipe import forced_heave as forced, remesh, sph
+from wecpipe import forced_heave as forced, sph
+from wecpipe.sph import remesh
 from wecpipe.forced_heave import store
 from wecpipe.cases import CaseError, load_case, parse_case
 from wecpipe.cli import cli

@@ -295,7 +295,7 @@ def test_single_precision_rates_agree_with_double_to_float_accuracy():
     # and agree to float accuracy amplified by the pressure's cancellation: B ((rho/rho0)^7 - 1)
     # loses about log10(7 / 0.007) = 3 digits of float's 7, so a relative error near 1e-4..1e-3
     # is expected; 1e-2 would mean a wrong term.
-    from wecpipe.simulate import build_particles, load_sph_case
+    from wecpipe.sph.simulate import build_particles, load_sph_case
     case = load_sph_case("cases/dambreak2d.toml")
     sim = sph.make_simulation(case.settings, build_particles(case))
     for _ in range(100):

@@ -414,7 +414,7 @@ def simulate(case, out, no_vtk, as_json, quiet, resume):
 
     Example: wecpipe simulate cases/dambreak2d.toml --out results/dambreak2d
     """
-    from .simulate import load_sph_case, run_case
+    from .sph.simulate import load_sph_case, run_case
     c = load_sph_case(case)
 
     import time as _t

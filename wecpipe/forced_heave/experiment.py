@@ -10,7 +10,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import remesh, sph
+from .. import sph
+from ..sph import remesh
 from .geometry import ForcedHeaveSetup
 
 def motion_table(omega, amplitude, t_end, samples_per_period=2000):

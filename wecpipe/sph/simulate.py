@@ -21,8 +21,8 @@ from pathlib import Path
 
 import numpy as np
 
-from . import particles_io, sph
-from .cases import CaseError, _Section
+from .. import particles_io, sph
+from ..cases import CaseError, _Section
 
 
 @dataclass(frozen=True)
@@ -191,7 +191,7 @@ def _elevation(arrays, pos, dp, dim):
 def _resume_state(final: Path, case: SphCase):
     """The last snapshot and the gauge series of an unfinished run of this case, or None."""
     import h5py
-    from .errors import InputError
+    from ..errors import InputError
     if not final.exists():
         raise InputError(f"--resume: {final} does not exist: nothing to resume")
     with h5py.File(final, "r") as f:
@@ -227,7 +227,7 @@ def run_case(case: SphCase, out: Path, *, progress=None, vtk=True, resume=False)
     """
     import time
     import h5py
-    from . import __version__
+    from .. import __version__
     out.mkdir(parents=True, exist_ok=True)
     final = out / f"{case.name}.h5"
     tmp = out / f".{case.name}.h5.part"

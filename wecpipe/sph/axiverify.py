@@ -22,7 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import special
 
-from . import sph
+from .. import sph
 
 J1_ZERO = 3.8317059702075125   # first positive zero of J1 (= J0')
 

@@ -29,7 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .sph import FLUID
+from .particles import FLUID
 
 
 @dataclass(frozen=True)

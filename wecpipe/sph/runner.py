@@ -1,0 +1,57 @@
+"""The SPH run loop: advance a Simulation in chunks inside C++ (GIL released), with callbacks
+at output times, progress with an ETA, and a clean stop on Ctrl-C.
+"""
+from __future__ import annotations
+
+import math
+import time as _time
+from dataclasses import dataclass
+
+
+@dataclass
+class RunStats:
+    steps: int = 0
+    wall_time: float = 0.0
+    particle_steps_per_s: float = 0.0
+    dt_warnings: int = 0
+    interrupted: bool = False
+
+
+def run(sim, t_end, *, every=None, callback=None, progress=None, chunk_steps=50, report_every=1.0):
+    """Advance `sim` to t_end, calling callback(sim) whenever simulated time passes a
+    multiple of `every` and progress(sim, steps_per_s, eta_s) about every `report_every`
+    seconds of wall time (after each chunk when 0).
+
+    Steps are taken in chunks inside C++ (GIL released). A KeyboardInterrupt stops the
+    loop cleanly after the current chunk (stats.interrupted = True); whatever the
+    callbacks wrote stays.
+    """
+    stats = RunStats()
+    t0 = _time.perf_counter()
+    last_report = t0
+    next_out = (math.floor(sim.time / every + 1e-9) + 1) * every if every else math.inf
+    n = sim.size
+    steps0 = sim.steps
+    try:
+        while sim.time < t_end - 1e-12:
+            target = min(t_end, next_out)
+            while sim.time < target - 1e-12:
+                sim.run_until(target, chunk_steps)
+                now = _time.perf_counter()
+                if progress and now - last_report >= report_every:
+                    rate = (sim.steps - steps0) / max(now - t0, 1e-9)
+                    sim_rate = sim.time / max(now - t0, 1e-9)
+                    eta = (t_end - sim.time) / sim_rate if sim_rate > 0 else math.inf
+                    progress(sim, rate, eta)
+                    last_report = now
+            if sim.time >= next_out - 1e-12:
+                if callback:
+                    callback(sim)
+                next_out += every
+    except KeyboardInterrupt:
+        stats.interrupted = True
+    stats.wall_time = _time.perf_counter() - t0
+    stats.steps = sim.steps - steps0
+    stats.particle_steps_per_s = stats.steps * n / max(stats.wall_time, 1e-12)
+    stats.dt_warnings = sim.dt_warnings
+    return stats
