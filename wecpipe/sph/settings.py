@@ -43,8 +43,8 @@ class SolverSettings:
     axisymmetric: bool = False   # dim 2 as the meridian plane (r = x >= 0, z), SPEC section 5b
     relax: tuple = ()            # (until [s], rate [1/s]): start-up relaxation of all fluid velocities
     reuse_lists: bool = True     # neighbour lists (to 2h + skin) serve later stages and steps while valid
-    # each fluid-fluid pair evaluated once for both ends (Params::half_pairs, the default: 1.04-1.31x
-    # as fast, benchmarks/bench_half_pairs.py); False: from each end (the SIMD gather loop)
+    # each fluid-fluid pair evaluated once for both ends (Params::half_pairs; speed in
+    # docs/validation.md, "Speed"); False: from each end (the SIMD gather loop)
     half_pairs: bool = True
     # that skin in units of h, or "auto": chosen again at each gather from the drift rate, in
     # [0.05, 0.3] h (Simulation::choose_skin; about 0.05 h in forced heave, 0.15-0.2 h in a dam break)
