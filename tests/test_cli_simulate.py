@@ -57,7 +57,7 @@ def test_simulate_writes_hdf5_vtk_and_gauges(tmp_path):
         assert snap["vorticity"].shape == (len(snap["x"]), 3)
     # the ParaView files: one binary VTU per snapshot, listed in time order by the PVD
     # collection, each holding that snapshot's particles and fields
-    from wecpipe.particles_io import read_pvd
+    from wecpipe.io.particles import read_pvd
     import meshio
     entries = read_pvd(tmp_path / "o" / "vtk" / "tiny.pvd")
     assert len(entries) == 3 and len(list((tmp_path / "o" / "vtk").glob("tiny_*.vtu"))) == 3

@@ -103,6 +103,6 @@ def write_run(case, fs, series, snap, co, fit, alpha, periods, n_analysis, row, 
         io.save_figure(fig, p)
         plots.close(fig)
         echo(f"wrote {p}", as_json)
-        from ..particles_io import write_vtu
+        from ..io.particles import write_vtu
         vp = write_vtu(out / f"{case.name}_fh_{tag}_final.vtu", snap, vort)
         echo(f"wrote {vp}", as_json)

@@ -21,7 +21,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import particles_io, sph
+from .. import sph
+from ..io import particles as particles_io
 from ..cases import CaseError, _Section
 
 

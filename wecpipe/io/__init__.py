@@ -4,7 +4,7 @@ Every writer goes through :func:`atomic_path`: the data is written to a
 temporary file in the destination folder and renamed over the target only
 when complete, so an interrupted run never leaves a half-written result.
 
-HDF5 layout (DESIGN.md, "Results on disk"): ``/case`` (TOML text, hash as
+HDF5 layout (README.md, "Results on disk"): ``/case`` (TOML text, hash as
 attribute), ``/meta`` (attributes: code version, start/end time, wall time,
 threads), ``/series/<name>`` datasets with ``units`` attributes, ``/result``
 for curves and coefficients. A file without ``/result`` is an unfinished run.
@@ -42,7 +42,7 @@ def atomic_path(path):
 
 
 def _version():
-    from . import __version__
+    from .. import __version__
     return __version__
 
 

@@ -3,7 +3,7 @@ collection that lists them with their times so that ParaView opens the run as on
 
 Each particle is a vertex cell; point data are velocity (and vorticity when given) as
 3-vectors, density, pressure, kind (0 fluid, 1 wall, 2 moving body) and the stable id. Every
-file is written atomically (io.atomic_path).
+file is written atomically (wecpipe.io.atomic_path).
 
 References
 ----------
@@ -17,7 +17,7 @@ from xml.sax.saxutils import quoteattr
 
 import numpy as np
 
-from .io import atomic_path
+from . import atomic_path
 
 
 def write_vtu(path, arrays, vorticity=None):
