@@ -136,7 +136,7 @@ RUNS = {
 }
 
 
-def _compare(name, old, new, rtol, path=""):
+def _compare(old, new, rtol, path=""):
     """Differences between two records: [(where, old, new)]."""
     bad = []
     if isinstance(old, dict):
@@ -144,7 +144,7 @@ def _compare(name, old, new, rtol, path=""):
             if k not in new:
                 bad.append((f"{path}{k}", "present", "missing"))
             else:
-                bad += _compare(name, old[k], new[k], rtol, f"{path}{k}.")
+                bad += _compare(old[k], new[k], rtol, f"{path}{k}.")
     elif isinstance(old, list):
         a, b = np.asarray(old, float), np.asarray(new, float)
         if a.shape != b.shape or not np.allclose(a, b, rtol=rtol, atol=0.0):
@@ -178,7 +178,7 @@ def main(argv=None):
     ref = json.loads(args.check.read_text())
     failed = 0
     for name in names:
-        diffs = [d for d in _compare(name, ref[name], results[name], args.rtol)
+        diffs = [d for d in _compare(ref[name], results[name], args.rtol)
                  if not d[0].endswith("sha256") or args.rtol == 0.0]
         if not diffs:
             print(f"{name}: {'bitwise' if args.rtol == 0 else f'within rtol {args.rtol:g}'}")

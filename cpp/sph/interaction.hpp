@@ -451,7 +451,7 @@ protected:
                 // hoop term leaves to the body where its surface cuts the kernel)
                 double sz = sp;
                 if (corr) sz -= mb * w * pa_r2 * fk;
-                body_reaction(a, b, sx, sy, -mass[a] * (sr * dx + qx), -mass[a] * (sp * dy + qy),
+                body_reaction(b, sx, sy, -mass[a] * (sr * dx + qx), -mass[a] * (sp * dy + qy),
                               -mass[a] * (sz * dz + qz), mybf);
             }
         }
@@ -473,7 +473,7 @@ protected:
 
     // The reaction (fx, fy, fz) = -m_a times the acceleration fluid a receives from body
     // particle b, and its moment about the body's reference point, into this thread's sums.
-    void body_reaction(std::int64_t, std::int64_t b, double sx, double sy, double fx, double fy, double fz,
+    void body_reaction(std::int64_t b, double sx, double sy, double fx, double fy, double fz,
                        double* mybf) const {
         const int kb = body[b];
         double* o = mybf + 6 * kb;

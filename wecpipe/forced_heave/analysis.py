@@ -10,11 +10,8 @@ from .experiment import ForcedHeaveRun
 
 def analyse(run_: ForcedHeaveRun, case: Case, n_periods, radiation_damping=None):
     """[FH-1]..[FH-4] over the last n whole periods, KC = 2 pi a / D."""
-    fit = fourier.fit_harmonics(run_.time, run_.force, run_.setup.omega, n_periods)
-    co = fourier.coefficients(fit, omega=run_.setup.omega, amplitude=run_.setup.amplitude,
-                              density=case.water.density, gravity=case.water.gravity,
-                              area=run_.setup.waterplane, radiation_damping=radiation_damping)
-    return fit, co
+    return analyse_series(case, run_.setup, {"time": run_.time, "force": run_.force}, n_periods,
+                          radiation_damping)
 
 
 def analyse_series(case: Case, fs, series, n_periods, radiation_damping=None):

@@ -88,14 +88,13 @@ def write_run(case, fs, series, snap, co, fit, alpha, periods, n_analysis, row, 
     echo(f"wrote {p}", as_json)
     if snap is not None:
         vort = np.asarray(snap["vorticity"])
-        sel = (snap["kind"] == 0)
-        if fs.dim == 3:
-            sel &= np.abs(snap["y"] - (0.5 * fs.dp if fs.quarter else 0.0)) < 0.51 * fs.dp
+        # the particles of the slice through the axis (in 2D and (r, z): all of them)
+        in_slice = (np.abs(snap["y"] - (0.5 * fs.dp if fs.quarter else 0.0)) < 0.51 * fs.dp if fs.dim == 3
+                    else np.ones(len(snap["kind"]), bool))
+        sel = (snap["kind"] == 0) & in_slice
         wy = vort[:, 1]
         wmax = float(np.percentile(np.abs(wy[sel]), 99)) if np.any(sel) else 1.0
-        body = (snap["kind"] == 2)
-        if fs.dim == 3:
-            body &= np.abs(snap["y"] - (0.5 * fs.dp if fs.quarter else 0.0)) < 0.51 * fs.dp
+        body = (snap["kind"] == 2) & in_slice
         fig = plots.vorticity_figure({"x": snap["x"], "z": snap["z"], "w": wy, "slice": sel, "body": body,
                                       "wmax": max(wmax, 1e-9)},
                                      f"{case.name}: vorticity through the axis, t = {t[-1]:.3g} s (end of the run)")

@@ -37,8 +37,6 @@ def _floats(text, option):
     return vals
 
 
-
-
 def one_run(case, fs, alpha, periods, out, tag, as_json, verbose, checkpoint_every=None):
     """Run (or read back) one SPH forced-heave run; returns (series dict, from_cache)."""
     key = store.run_key(case, fs, alpha, periods)
@@ -68,7 +66,7 @@ def one_run(case, fs, alpha, periods, out, tag, as_json, verbose, checkpoint_eve
     saver = (lambda st: store.save_checkpoint(ckpt, key, st)) if ckpt is not None else None
     try:
         r = experiment.run(fs_run, periods, progress=progress, resume=resume, checkpoint=saver,
-                       checkpoint_every=store.CHECKPOINT_EVERY if checkpoint_every is None else checkpoint_every)
+                           checkpoint_every=store.CHECKPOINT_EVERY if checkpoint_every is None else checkpoint_every)
     except RuntimeError as exc:
         click.echo("", err=True)
         kept = f"; the last checkpoint stays in {ckpt}" if ckpt is not None and ckpt.exists() else ""
@@ -78,14 +76,14 @@ def one_run(case, fs, alpha, periods, out, tag, as_json, verbose, checkpoint_eve
     if r.interrupted:
         if ckpt is not None:
             echo(f"  {tag}: stopped at t = {r.time[-1] if len(r.time) else 0.0:.4g} s; the state is saved in {ckpt} "
-                  "and the same command continues from it", as_json)
+                 "and the same command continues from it", as_json)
         raise KeyboardInterrupt
     series = {"time": r.time, "force": r.force, "heave": r.heave, "velocity": r.velocity,
               "wall_time": r.wall_time, "steps": r.steps, "area_range": tuple(r.area_range),
               "split": r.split, "merged": r.merged, "particles_end": r.particles_end}
     if fs.axisymmetric and not 0.5 <= r.area_range[0] <= r.area_range[1] <= 2.0:
         echo(f"  {tag}: warning: fluid particle areas V/dp^2 reached [{r.area_range[0]:.2f}, {r.area_range[1]:.2f}], "
-              "outside [0.5, 2] (radial drift of rings, docs/method.md section 5b): results near the axis are suspect"
+             "outside [0.5, 2] (radial drift of rings, docs/method.md section 5b): results near the axis are suspect"
               + ("" if fs.remesh else "; --remesh splits and merges rings to hold them in the band"), as_json)
     return series, r.snapshot, path
 
@@ -157,30 +155,30 @@ def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33
         kind = ("axisymmetric (r, z)" if fs.axisymmetric else
                 f"{fs.dim}D {'quarter' if fs.quarter and fs.dim == 3 else ('half' if fs.quarter else 'full')}")
         echo(f"{case.name}: {kind} tank, "
-              f"dp = {fs.dp:.4g} m (D/dp = {d_dp:.3g}), {fs.counts['total']} particles "
-              f"({fs.counts['fluid']} fluid, {fs.counts['body']} body); tank {'radius' if fs.axisymmetric else 'half-width'} "
-              f"{fs.half_width:.3g} m "
-              f"(wavelength {fs.wavelength:.3g} m), depth {fs.depth:.3g} m; body volume on the lattice "
-              f"{fs.body_volume:.4g} vs exact {fs.body_volume_exact:.4g} "
-              f"({100 * (fs.body_volume / fs.body_volume_exact - 1):+.1f} %)", as_json)
+             f"dp = {fs.dp:.4g} m (D/dp = {d_dp:.3g}), {fs.counts['total']} particles "
+             f"({fs.counts['fluid']} fluid, {fs.counts['body']} body); tank {'radius' if fs.axisymmetric else 'half-width'} "
+             f"{fs.half_width:.3g} m "
+             f"(wavelength {fs.wavelength:.3g} m), depth {fs.depth:.3g} m; body volume on the lattice "
+             f"{fs.body_volume:.4g} vs exact {fs.body_volume_exact:.4g} "
+             f"({100 * (fs.body_volume / fs.body_volume_exact - 1):+.1f} %)", as_json)
         bad = {k: v for k, v in fs.offsets.items() if v > 0.25}
         if bad:
             what = " and ".join(f"its {k} {v:.2f} dp" for k, v in bad.items())
             echo(f"  warning: the body is off the lattice: {what} from midway between lattice lines (0 is "
-                  "aligned, 0.5 puts fluid on the surface; whole R/dp, (depth - draft)/dp and depth/dp align them): "
-                  "A33, B33 and Cd carry that offset (docs/forced-heave.md, 'Resolution')", as_json)
+                 "aligned, 0.5 puts fluid on the surface; whole R/dp, (depth - draft)/dp and depth/dp align them): "
+                 "A33, B33 and Cd carry that offset (docs/forced-heave.md, 'Resolution')", as_json)
         if fs.cleared:
             echo(f"  {fs.cleared} fluid lattice points on a flat face of the body left out (they would start among "
-                  "the finer body's particles; docs/validation.md, 'Wall roughness')", as_json)
+                 "the finer body's particles; docs/validation.md, 'Wall roughness')", as_json)
         if fs.axisymmetric:
             echo("  warning: the axisymmetric mode is experimental (docs/axisymmetric.md): checked on the "
-                  "inviscid hemisphere (A33, B33 within 2 % of Capytaine at D/dp = 50) and on cylinder2, whose Cd "
-                  "converged at order about 2 to 1.20 +- 0.05, with D/dp = 50 about 7 % above the limit "
-                  "(the default tank's differs from the earlier tank's by 0.01 at D/dp = 50, 0.02 at 40, 0.04 at 30; cylinder1's, at KC 0.57, "
-                  "moved by a third with the tank: not yet converged; docs/validation.md, 'Tank size'); particle areas drift "
-                  "without --remesh; --d-over-dp-sweep estimates the discretisation error of your body's Cd; "
-                  "cases/cylinder2_axi.toml's [forced_heave] runs D/dp = 50 in about a third of the steps, for bodies "
-                  "whose Cd outweighs the radiation damping (docs/axisymmetric.md, 'A Cd in under an hour')", as_json)
+                 "inviscid hemisphere (A33, B33 within 2 % of Capytaine at D/dp = 50) and on cylinder2, whose Cd "
+                 "converged at order about 2 to 1.20 +- 0.05, with D/dp = 50 about 7 % above the limit "
+                 "(the default tank's differs from the earlier tank's by 0.01 at D/dp = 50, 0.02 at 40, 0.04 at 30; cylinder1's, at KC 0.57, "
+                 "moved by a third with the tank: not yet converged; docs/validation.md, 'Tank size'); particle areas drift "
+                 "without --remesh; --d-over-dp-sweep estimates the discretisation error of your body's Cd; "
+                 "cases/cylinder2_axi.toml's [forced_heave] runs D/dp = 50 in about a third of the steps, for bodies "
+                 "whose Cd outweighs the radiation damping (docs/axisymmetric.md, 'A Cd in under an hour')", as_json)
         back = geometry.return_times(fs, case.body.radius)
         zone_wl = fs.damping_length / fs.wavelength
         share = checks.radiation_share(case, fs, b33_bem)   # weighs both the short zone and a low c0
@@ -190,9 +188,9 @@ def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33
                    f"(4/3 pi) rho Cd_case A omega a, here {share:.2g}: with half a wavelength cylinder2's Cd (0.17) "
                    "moved by 0.01 to 0.04, cylinder1's (1.7) by a third")
             echo(f"  warning: the damping zone is {zone_wl:.2g} wavelengths long: the part of the radiated wave it "
-                  f"reflects is back at the body after {back['zone']:.1f} periods, within the {periods} simulated, and "
-                  f"moves the analysed force{how}; "
-                  "forced_heave.damping_wavelengths >= 1 is the default (docs/validation.md, 'Tank size')", as_json)
+                 f"reflects is back at the body after {back['zone']:.1f} periods, within the {periods} simulated, and "
+                 f"moves the analysed force{how}; "
+                 "forced_heave.damping_wavelengths >= 1 is the default (docs/validation.md, 'Tank size')", as_json)
         slow = checks.sound_speed_warning(case, fs)
         if slow:
             echo("  warning: " + slow, as_json)

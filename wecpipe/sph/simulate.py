@@ -1,4 +1,4 @@
-"""General SPH cases for ``wecpipe simulate``: TOML -> particles -> run -> HDF5 (+ VTK).
+"""General SPH cases for ``wecpipe simulate``: TOML -> particles -> run -> HDF5 (+ VTU for ParaView).
 
 Schema (SI units; see docs/cases.md):
 
@@ -261,8 +261,11 @@ def run_case(case: SphCase, out: Path, *, progress=None, vtk=True, resume=False)
         k_snap = [0]
         pvd = []   # (time, VTU file) of the snapshots, for the ParaView collection
 
+        def vtu_path(k):
+            return out / "vtk" / f"{case.name}_{k:04d}.vtu"
+
         def write_particles(a, vort, t, k):
-            vtu = particles_io.write_vtu(out / "vtk" / f"{case.name}_{k:04d}.vtu", a, vort)
+            vtu = particles_io.write_vtu(vtu_path(k), a, vort)
             pvd.append((t, vtu))
             particles_io.write_pvd(out / "vtk" / f"{case.name}.pvd", pvd)
 
@@ -303,7 +306,7 @@ def run_case(case: SphCase, out: Path, *, progress=None, vtk=True, resume=False)
             with h5py.File(final, "r") as old:
                 for k, name in enumerate(sorted(old["snapshots"].keys())):
                     old.copy(old["snapshots"][name], snaps, name=name)
-                    vtu = out / "vtk" / f"{case.name}_{k:04d}.vtu"
+                    vtu = vtu_path(k)
                     if vtk and vtu.exists():
                         pvd.append((float(old["snapshots"][name].attrs["time"]), vtu))
             k_snap[0] = state["snapshots"]
