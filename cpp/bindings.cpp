@@ -4,6 +4,7 @@
 #include <pybind11/stl.h>
 
 #include <array>
+#include <cmath>
 
 #include "body/cummins.hpp"
 #include "body/pto.hpp"
@@ -131,6 +132,36 @@ PYBIND11_MODULE(_core, m) {
                      if (!(mo.t[i] > mo.t[i - 1])) throw std::invalid_argument("set_motion: times must increase");
                  for (int d = 0; d < 3; ++d) s.bodies[k].ref[d] = ref[d];
              })
+        .def("set_floating",
+             [](Simulation& s, int k, double mass, double scale, double origin, double release, const wec::PtoParams& pto) {
+                 if (k < 0 || k >= static_cast<int>(s.bodies.size())) throw std::invalid_argument("set_floating: no such body");
+                 if (!(mass > 0) || !(scale > 0) || !std::isfinite(origin) || !std::isfinite(release))
+                     throw std::invalid_argument("set_floating: mass and scale must be > 0, origin and release finite");
+                 pto.validate();
+                 auto& f = s.bodies[k].floating;
+                 f.on = true; f.mass = mass; f.scale = scale; f.origin = origin; f.release = release; f.pto = pto;
+                 f.cs = wec::CoulombState{};
+             },
+             py::arg("body"), py::arg("mass"), py::arg("scale"), py::arg("origin"), py::arg("release"), py::arg("pto"),
+             "make body k float in heave (SPEC section 5, Bodies): full-body mass, force scale, heave of the "
+             "rest positions, hold-until time, PTO")
+        .def("set_floating_state", [](Simulation& s, int k, double z, double w, bool stuck, int direction) {
+                 if (k < 0 || k >= static_cast<int>(s.bodies.size()) || !s.bodies[k].floating.on)
+                     throw std::invalid_argument("set_floating_state: no such floating body");
+                 auto& f = s.bodies[k].floating;
+                 f.z = z; f.w = w; f.cs.stuck = stuck; f.cs.direction = direction;
+                 s.place();
+             }, "resume: displacement from the rest positions, velocity, Coulomb state")
+        .def("floating", [](const Simulation& s, int k) {
+                 if (k < 0 || k >= static_cast<int>(s.bodies.size()) || !s.bodies[k].floating.on)
+                     throw std::invalid_argument("floating: no such floating body");
+                 const auto& f = s.bodies[k].floating;
+                 py::dict d;
+                 d["time"] = arr(f.t); d["heave"] = arr(f.heave); d["velocity"] = arr(f.velocity);
+                 d["f_fluid"] = arr(f.f_fluid); d["f_pto"] = arr(f.f_pto); d["power"] = arr(f.power);
+                 d["z"] = f.z; d["w"] = f.w; d["stuck"] = f.cs.stuck; d["direction"] = f.cs.direction;
+                 return d;
+             }, "a floating body's series (one entry per step, at its end) and state")
         .def("set_ghosts", [](Simulation& s, Arr ox, Arr oy, Arr oz) { s.set_ghosts(vec(ox), vec(oy), vec(oz)); },
              "mDBC ghost-node offsets r_ghost - r_k per particle, in the original order (0 0 0: none)")
         .def("restore", [](Simulation& s, Arr x, Arr y, Arr z, Arr vx, Arr vy, Arr vz, Arr rho, double t, std::int64_t n) {

@@ -496,6 +496,42 @@ def forced_heave(case, amplitude, period, dp, d_over_dp, alpha, inviscid, b33_so
                   as_json=as_json, verbose=verbose)
 
 
+@cli.command()
+@case_argument
+@click.option("--dim", type=click.Choice(["2", "3", "axi"]), default=None,
+              help="Geometry as forced-heave's --dim (default: case forced_heave.dim).")
+@click.option("--offset", type=float, default=None,
+              help="Initial heave above equilibrium [m], rounded to whole dp (default: a quarter of the draft).")
+@click.option("--dp", type=float, default=None, help="Particle spacing [m].")
+@click.option("--d-over-dp", type=float, default=None, help="Resolution D/dp (default: case forced_heave.d_over_dp).")
+@click.option("--periods", "n_periods", type=int, default=6, show_default=True,
+              help="Natural periods simulated after the release.")
+@click.option("--b-pto", type=float, default=0.0, show_default=True, help="Linear PTO damping [N s/m].")
+@click.option("--coulomb", type=float, default=0.0, show_default=True, help="Coulomb PTO friction force [N].")
+@click.option("--spring", type=float, default=0.0, show_default=True, help="PTO spring [N/m].")
+@click.option("--mass", type=float, default=None, help="Body mass [kg] (default: case body.mass).")
+@click.option("--hold", type=float, default=None,
+              help="Seconds the body is held at its offset while the water settles (default: a quarter period).")
+@click.option("--bem/--no-bem", "use_bem", default=True, show_default=True,
+              help="Compare the natural period with 2 pi sqrt((m + A33) / K33) from the BEM (3D and axi).")
+@click.option("--checkpoint-every", type=float, default=None, metavar="SECONDS",
+              help="Wall time between checkpoints of the run, with --out (default 600).")
+@click.option("-q", "--quiet", is_flag=True, help="No progress line.")
+@bem_option
+@output_options
+def decay(case, dim, offset, dp, d_over_dp, n_periods, b_pto, coulomb, spring, mass, hold, use_bem,
+          checkpoint_every, quiet, bem_file, out, as_json, verbose):
+    """SPH free heave decay of the floating body (docs/floating.md): natural period, linear and
+    quadratic damping, and a Cd from the decay; PTO as in the time-domain model.
+
+    Example: wecpipe decay cases/cylinder2.toml --dim axi --out results/decay
+    """
+    from .floating import command
+    command.command(case, dim=dim, offset=offset, d_over_dp=d_over_dp, dp=dp, n_periods=n_periods, b_pto=b_pto,
+                    coulomb=coulomb, spring=spring, mass=mass, hold=hold, checkpoint_every=checkpoint_every,
+                    use_bem=use_bem, bem_file=bem_file, out=out, as_json=as_json, quiet=quiet)
+
+
 def _terminate(signum, frame):
     raise KeyboardInterrupt
 

@@ -89,6 +89,29 @@ def forced_heave_figure(res):
     return fig
 
 
+def decay_figure(s, r, title):
+    """A floating body's free decay: heave with the extrema analysed, fluid and PTO force."""
+    fig, (ax, axf) = plt.subplots(2, 1, figsize=(8, 6), sharex=True, height_ratios=[3, 2])
+    ax.plot(s["time"], s["heave"], lw=1.0, label="SPH heave")
+    if r.get("extrema"):
+        ex = list(zip(*r["extrema"]))
+        ax.plot(ex[0], ex[1], "o", ms=4, label=f"turning points: T_n = {r['natural_period']:.4g} s, "
+                                                f"Cd = {r['drag_coefficient']:.3g}")
+    if r.get("bem"):
+        ax.plot([], [], " ", label=f"BEM: T_n = {r['bem']['natural_period']:.4g} s")
+    ax.set_ylabel("heave from equilibrium [m]")
+    ax.set_title(title)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    axf.plot(s["time"], s["f_fluid"], lw=0.8, label="fluid force")
+    axf.plot(s["time"], s["f_pto"], lw=0.8, label="PTO force")
+    axf.set_xlabel("time t [s]")
+    axf.set_ylabel("force [N]")
+    axf.grid(alpha=0.3)
+    axf.legend(fontsize=8)
+    return fig
+
+
 def vorticity_figure(snap, title):
     """Vorticity (out-of-plane component) in the slice through the body axis (paper fig. 3 kind)."""
     fig, ax = plt.subplots(figsize=(8, 4))

@@ -90,11 +90,13 @@ public:
         if (reuse0) ++list_reuses;
         else { choose_skin(); sort(); }
         if (mdbc) boundary_pass(reuse0);
-        interact(false, reuse0);
+        const bool floating = any_floating(bodies);   // their predictor needs the force at t^n
+        interact(floating, reuse0);
         double dt = time_step();
         dt_last = dt;
         const double h2 = 0.5 * dt;
         predictor(*this, start_, rates_, p, h2);
+        if (floating) advance_floating(bodies, body_f_, time, p.gravity, dt, 0);
         place_bodies(*this, bodies, time + h2);
         stale_margin_ = grid_margin();
         const bool reuse = lists_reusable();
@@ -104,6 +106,7 @@ public:
         interact(true, reuse);
         record_body_forces(bodies, body_f_, time + h2);
         corrector(*this, start_, rates_, p, dt);
+        if (floating) advance_floating(bodies, body_f_, time, p.gravity, dt, 1);
         time += dt;
         place_bodies(*this, bodies, time);
         apply_damping(*this, p, time, dt);
@@ -114,6 +117,9 @@ public:
         check_state(*this, p, steps, time);
         return dt;
     }
+
+    // Bodies placed at the current time (after a floating body's state was set).
+    void place() { place_bodies(*this, bodies, time); }
 
     // Advance until time >= t_end or max_steps steps. Returns steps taken.
     std::int64_t run_until(double t_end, std::int64_t max_steps) {

@@ -155,7 +155,8 @@ def _surface_distance_and_ghost(pts, shape, dim, r, draft, top, shell):
 
 
 def setup(case: Case, *, dp=None, d_over_dp=None, dim=3, quarter=True, amplitude=None, period=None,
-          alpha=None, boundary=None, coefh=None, body_refine=None, remesh=None) -> ForcedHeaveSetup:
+          alpha=None, boundary=None, coefh=None, body_refine=None, remesh=None, offset=0.0,
+          clear_faces=None) -> ForcedHeaveSetup:
     """Particles and solver settings of the forced-heave test of `case`.
 
     dim: 3, 2 (a section per unit length) or "axi" (the body of revolution in the meridian
@@ -166,6 +167,10 @@ def setup(case: Case, *, dp=None, d_over_dp=None, dim=3, quarter=True, amplitude
     support) and the lattice measures of the body stay those of the fluid's lattice.
     remesh: axisymmetric only, split and merge fluid rings whose area leaves the band of
     remesh.RemeshLimits during the run (None: the case's forced_heave.axi_remesh).
+    offset: the body built raised by this much [m] above its draft, the fluid filling the rest
+    of the tank (a free decay's start); a whole number of dp keeps the lattice alignment.
+    clear_faces: leave out the fluid points within dp/4 outside the body's flat faces
+    (_clear_of_flat_faces; None: with body_refine > 1 only).
     """
     b, fh = case.body, case.forced_heave
     geometry = {3: "3d", 2: "2d", "3": "3d", "2": "2d", "axi": "axi"}.get(dim)
@@ -261,10 +266,13 @@ def setup(case: Case, *, dp=None, d_over_dp=None, dim=3, quarter=True, amplitude
     dist, ghost = _surface_distance_and_ghost(fine, b.shape, dim, r, draft, top_body, shell)
     keep = dist < shell
     body_pts, body_ghost = fine[keep], ghost[keep]
-    water = water[~_inside_body(water, b.shape, dim, r, draft, top_body)]
+    body_pts = body_pts + np.array([0.0, 0.0, offset])
+    lifted = water - np.array([0.0, 0.0, offset])   # the water lattice seen from the raised body
+    wet = ~_inside_body(lifted, b.shape, dim, r, draft, top_body)
+    water, lifted = water[wet], lifted[wet]
     cleared = 0
-    if refine > 1:
-        clear = _clear_of_flat_faces(water, b.shape, dim, r, draft, top_body, dp)
+    if refine > 1 if clear_faces is None else clear_faces:
+        clear = _clear_of_flat_faces(lifted, b.shape, dim, r, draft, top_body, dp)
         cleared = int(np.sum(~clear))
         water = water[clear]
     walls = sph.box_walls(lo, hi, dp, dim, layers)

@@ -1,0 +1,244 @@
+"""`wecpipe decay`: the free heave decay of a case's body in SPH (the CLI only parses options).
+
+The finished run is written to OUT/NAME_decay_TAG.h5 (atomically) with its CSV and PNG; a
+repeated command reads it back instead of running again, keyed by every input that changes
+the result. A run in progress saves its state beside it (OUT/.NAME_decay_TAG.checkpoint.h5,
+every --checkpoint-every seconds and on Ctrl-C) and the same command continues from there.
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import sys
+import time as _time
+
+import click
+import numpy as np
+
+from .. import io
+from ..cases import load_case
+from ..errors import InputError, SimulationError
+from ..forced_heave.experiment import STATE_FIELDS
+from ..forced_heave.output import echo
+from . import body as fbody
+from . import decay
+
+KEY_VERSION = 1   # bump when a change alters the results of the same inputs
+CHECKPOINT_EVERY = 600.0
+
+
+def run_key(case, ds: decay.DecaySetup, t_end):
+    fields = {"v": KEY_VERSION, "case": case.hash, "dim": ds.fs.dim_label, "dp": ds.fs.dp, "offset": ds.offset,
+              "mass": ds.mass, "hold": ds.hold, "t_end": t_end, "pto": [ds.pto.damping, ds.pto.friction,
+                                                                        ds.pto.stiffness]}
+    return hashlib.sha256(json.dumps(fields, sort_keys=True).encode()).hexdigest()[:16]
+
+
+def _save_checkpoint(path, key, st):
+    import h5py
+    with io.atomic_path(path) as tmp:
+        with h5py.File(tmp, "w") as f:
+            f.attrs["run_key"] = key
+            for k in ("time", "steps", "wall_time"):
+                f.attrs[k] = st[k]
+            for k in STATE_FIELDS:
+                f.create_dataset(k, data=np.asarray(st[k]))
+            g = f.create_group("body")
+            for k, v in st["body"].items():
+                g.attrs[k] = v
+            s = f.create_group("series")
+            for k in fbody.SERIES:
+                s.create_dataset(k, data=st["series"][k])
+
+
+def _load_checkpoint(path, key, n):
+    import h5py
+    if not path.exists():
+        return None
+    try:
+        with h5py.File(path, "r") as f:
+            if f.attrs.get("run_key") != key or f["x"].shape[0] != n:
+                return None
+            st = {k: f[k][:] for k in STATE_FIELDS}
+            st.update(time=float(f.attrs["time"]), steps=int(f.attrs["steps"]), wall_time=float(f.attrs["wall_time"]),
+                      body={k: f["body"].attrs[k] for k in ("z", "w", "stuck", "direction")},
+                      series={k: f["series"][k][:] for k in fbody.SERIES})
+            return st
+    except (OSError, KeyError):
+        return None
+
+
+def _cached(path, key):
+    import h5py
+    if not path.exists():
+        return None
+    try:
+        with h5py.File(path, "r") as f:
+            if "result" not in f or f["result"].attrs.get("run_key") != key:
+                return None
+            return ({k: f["series"][k][:] for k in fbody.SERIES}, float(f["result"].attrs["wall_time_s"]),
+                    int(f["result"].attrs["steps"]))
+    except (OSError, KeyError):
+        return None
+
+
+def bem_period(case, ds, coeffs):
+    """The natural period 2 pi sqrt((m + A33(omega)) / K33) at its own frequency (fixed point),
+    with A33 and B33 there; None outside the BEM's band."""
+    w = 2 * math.pi / ds.period_estimate
+    for _ in range(50):
+        if not coeffs.omega[0] <= w <= coeffs.omega[-1]:
+            return None
+        a33 = float(coeffs.at(np.array([w]))[0][0])
+        w_new = math.sqrt(ds.stiffness / (ds.mass + a33))
+        if abs(w_new - w) < 1e-10 * w:
+            break
+        w = w_new
+    b33 = float(coeffs.at(np.array([w]))[1][0])
+    return {"natural_period": 2 * math.pi / w, "added_mass": a33, "radiation_damping": b33}
+
+
+def _parse_pto(b_pto, coulomb, spring):
+    for name, v in (("--b-pto", b_pto), ("--coulomb", coulomb), ("--spring", spring)):
+        if not (math.isfinite(v) and v >= 0):
+            raise InputError(f"{name} = {v!r}: must be a finite number >= 0")
+    return fbody.PtoSpec(b_pto, coulomb, spring)
+
+
+def command(case_path, *, dim, offset, d_over_dp, dp, n_periods, b_pto, coulomb, spring, mass, hold,
+            checkpoint_every, use_bem, bem_file, out, as_json, quiet):
+    case = load_case(case_path)
+    if dp is not None and d_over_dp is not None:
+        raise InputError("--dp and --d-over-dp: give one of them, not both")
+    if d_over_dp is not None and not (math.isfinite(d_over_dp) and d_over_dp > 0):
+        raise InputError(f"--d-over-dp = {d_over_dp!r}: must be a finite number > 0")
+    if not 1 <= n_periods <= 200:
+        raise InputError(f"--periods = {n_periods}: must be an integer from 1 to 200 (natural periods after release)")
+    if checkpoint_every is not None and not (math.isfinite(checkpoint_every) and checkpoint_every >= 1.0):
+        raise InputError(f"--checkpoint-every = {checkpoint_every!r}: must be a number of seconds >= 1")
+    if mass is not None and not (math.isfinite(mass) and mass > 0):
+        raise InputError(f"--mass = {mass!r}: must be a finite number > 0 [kg]")
+    pto = _parse_pto(b_pto, coulomb, spring)
+    dim = case.forced_heave.dim if dim is None else dim
+    ds = decay.setup(case, dim=dim if dim == "axi" else int(dim), offset=offset, d_over_dp=d_over_dp, dp=dp,
+                     pto=pto, mass=mass, hold=hold)
+    fs = ds.fs
+    t_end = ds.hold + n_periods * ds.period_estimate
+    key = run_key(case, ds, t_end)
+    tag = f"{fs.dim_label}{'' if fs.axisymmetric else 'd'}_dodp{case.body.diameter / fs.dp:.4g}_z{ds.offset:+.4g}"
+    echo(f"{case.name}: decay from {ds.offset:+.4g} m, {fs.geometry}, dp = {fs.dp:.4g} m, "
+         f"{fs.counts['total']} particles, {pto.label}; {t_end:.3g} s simulated "
+         f"(held {ds.hold:.3g} s, then {n_periods} periods of about {ds.period_estimate:.3g} s)", as_json)
+    path = out / f"{case.name}_decay_{tag}.h5" if out else None
+    got = _cached(path, key) if path is not None else None
+    if got is not None:
+        echo(f"  finished run found in {path}, not repeated", as_json)
+        series, wall, steps = got
+    else:
+        series, wall, steps = _run(ds, t_end, path, key, checkpoint_every, as_json, quiet)
+    result = _analyse(case, ds, series, use_bem, bem_file, as_json)
+    result.update(run_key=key, wall_time_s=wall, steps=steps, particles=fs.counts["total"], dp=fs.dp,
+                  d_over_dp=case.body.diameter / fs.dp, dim=fs.dim_label, offset=ds.offset, mass=ds.mass,
+                  hold=ds.hold, pto={"damping": pto.damping, "friction": pto.friction, "stiffness": pto.stiffness},
+                  case=case.name)
+    if out is not None:
+        _write(case, ds, series, result, path, as_json)
+    _report(result, as_json)
+    return result
+
+
+def _run(ds, t_end, path, key, checkpoint_every, as_json, quiet):
+    ckpt = path.with_name(f".{path.stem}.checkpoint.h5") if path is not None else None
+    resume = _load_checkpoint(ckpt, key, ds.fs.particles.n) if ckpt is not None else None
+    if resume is not None:
+        echo(f"  continuing from the checkpoint at t = {resume['time']:.4g} s ({ckpt})", as_json)
+    t_start, t0 = (resume["time"] if resume is not None else 0.0), _time.perf_counter()
+    tty = sys.stderr.isatty()
+
+    def progress(sim, rate, _eta):
+        el = _time.perf_counter() - t0
+        eta = (t_end - sim.time) * el / max(sim.time - t_start, 1e-12)
+        line = f"  t = {sim.time:.3f} / {t_end:.3f} s, {rate:.0f} steps/s, ETA {eta:.0f} s"
+        click.echo(f"\r{line}   " if tty else line, err=True, nl=not tty)
+    saver = (lambda st: _save_checkpoint(ckpt, key, st)) if ckpt is not None else None
+    every = CHECKPOINT_EVERY if checkpoint_every is None else checkpoint_every
+    try:
+        r = decay.run(ds, t_end, progress=None if quiet else progress, resume=resume, checkpoint=saver,
+                      checkpoint_every=every)
+    except RuntimeError as exc:
+        kept = f"; the last checkpoint stays in {ckpt}" if ckpt is not None and ckpt.exists() else ""
+        raise SimulationError(f"decay: {exc}; no result was written{kept}") from None
+    if not quiet and tty:
+        click.echo("", err=True)
+    if r.interrupted:
+        if ckpt is not None:
+            echo(f"  stopped at t = {r.series['time'][-1]:.4g} s; the state is saved in {ckpt} and the same "
+                 "command continues from it", as_json)
+        raise KeyboardInterrupt
+    return r.series, r.wall_time, r.steps
+
+
+def _analyse(case, ds, s, use_bem, bem_file, as_json):
+    fs, rho = ds.fs, case.water.density
+    area = fs.waterplane if fs.three_dimensional_force else case.body.diameter
+    books = fbody.energy_books(s, ds.mass, case.water.gravity, ds.hold)
+    out = {"energy_books": books, "mean_power": fbody.mean_power(s, ds.hold),
+           "final_heave": float(s["heave"][-1])}
+    try:
+        fit = decay.fit_decay(s["time"], s["heave"], s["velocity"], t_from=ds.hold,
+                              period_estimate=ds.period_estimate, stiffness=ds.stiffness, rho=rho, area=area,
+                              diameter=case.body.diameter, min_amplitude=0.05 * fs.dp)
+    except ValueError as exc:
+        echo(f"  no decay analysis: {exc}", as_json)
+        fit = None
+    if fit is not None:
+        out.update(damped_period=fit.damped_period, natural_period=fit.natural_period, zeta=fit.zeta,
+                   equilibrium=fit.equilibrium, b_linear=fit.b_linear, drag_coefficient=fit.drag_coefficient,
+                   decrement_fit={"intercept": fit.intercept, "slope": fit.slope, "rms_residual": fit.residual},
+                   kc_range=list(fit.kc_range), extrema=fit.extrema.tolist(),
+                   added_mass=ds.stiffness / (2 * math.pi / fit.natural_period) ** 2 - ds.mass)
+    out["bem"] = None
+    if use_bem and fs.three_dimensional_force:
+        from ..bem import hydro
+        coeffs, _info = hydro.load_coefficients(case, bem_file)
+        out["bem"] = bem_period(case, ds, coeffs)
+    return out
+
+
+def _write(case, ds, series, result, path, as_json):
+    from .. import plots
+    meta = {"dim": ds.fs.dim, "geometry": ds.fs.geometry, "dp": ds.fs.dp, "particles": ds.fs.counts["total"]}
+    io.write_hdf5(path, case, {k: v for k, v in result.items() if k != "extrema"}, series=series,
+                  units=fbody.UNITS, meta=meta)
+    path.with_name(f".{path.stem}.checkpoint.h5").unlink(missing_ok=True)
+    echo(f"wrote {path}", as_json)
+    csv = path.with_suffix(".csv")
+    io.write_csv(csv, {f"{k} [{fbody.UNITS[k]}]": series[k] for k in fbody.SERIES})
+    echo(f"wrote {csv}", as_json)
+    fig = plots.decay_figure(series, result, f"{case.name}: free decay, {ds.fs.geometry}, "
+                                             f"D/dp = {result['d_over_dp']:.3g}, {ds.pto.label}")
+    png = path.with_suffix(".png")
+    io.save_figure(fig, png)
+    plots.close(fig)
+    echo(f"wrote {png}", as_json)
+
+
+def _report(r, as_json):
+    if as_json:
+        click.echo(json.dumps(io.to_jsonable(r), indent=1))
+        return
+    b = r["energy_books"]
+    click.echo(f"heave after {r['steps']} steps: {r['final_heave']:+.4g} m; energy books: fluid work "
+               f"{b['fluid_work']:.4g} J = absorbed {b['absorbed']:.4g} + kinetic {b['kinetic']:.4g} + potential "
+               f"{b['potential']:.4g} (residual {100 * b['relative_residual']:.2g} %)")
+    if "natural_period" in r:
+        click.echo(f"natural period {r['natural_period']:.4g} s (damped {r['damped_period']:.4g} s), zeta "
+                   f"{r['zeta']:.3g}, equilibrium {r['equilibrium']:+.3g} m, added mass {r['added_mass']:.4g} kg; "
+                   f"B = {r['b_linear']:.3g} N s/m, Cd from the decay {r['drag_coefficient']:.3g} "
+                   f"(KC {r['kc_range'][0]:.2g} to {r['kc_range'][1]:.2g})")
+    if r.get("bem"):
+        e = r["bem"]
+        click.echo(f"BEM: natural period {e['natural_period']:.4g} s (A33 = {e['added_mass']:.4g} kg, "
+                   f"B33 = {e['radiation_damping']:.4g} N s/m there)")
+    click.echo(f"wall time {r['wall_time_s']:.0f} s")
