@@ -226,7 +226,7 @@ def _write(case, ds, series, result, path, as_json):
 
 def _report(r, as_json):
     if as_json:
-        click.echo(json.dumps(io.to_jsonable(r), indent=1))
+        click.echo(json.dumps(io.to_jsonable(r)))
         return
     b = r["energy_books"]
     click.echo(f"heave after {r['steps']} steps: {r['final_heave']:+.4g} m; energy books: fluid work "

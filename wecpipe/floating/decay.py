@@ -53,7 +53,6 @@ def setup(case: Case, *, dim="axi", offset=None, d_over_dp=None, dp=None, pto=fb
     if b.shape != "cylinder" and dim == "axi" and not b.axisymmetric:
         raise CaseError(f"body.shape = {b.shape!r}: the axisymmetric decay needs a body of revolution")
     label = dim if dim == "axi" else int(dim)
-    lattice_dim = 2 if label in ("axi", 2) else 3
     if dp is None:
         dp = b.diameter / (case.forced_heave.d_over_dp if d_over_dp is None else d_over_dp)
     if not (isinstance(dp, float) or isinstance(dp, int)) or not math.isfinite(dp) or not dp > 0:
