@@ -188,7 +188,7 @@ def _analyse(case, ds, s, use_bem, bem_file, as_json):
     try:
         fit = decay.fit_decay(s["time"], s["heave"], s["velocity"], t_from=ds.hold,
                               period_estimate=ds.period_estimate, stiffness=ds.stiffness, rho=rho, area=area,
-                              diameter=case.body.diameter, min_amplitude=0.05 * fs.dp)
+                              diameter=case.body.diameter, min_amplitude=0.1 * fs.dp)
     except ValueError as exc:
         echo(f"  no decay analysis: {exc}", as_json)
         fit = None

@@ -192,9 +192,8 @@ def fit_decay(t, z, w, *, t_from, period_estimate, stiffness, rho, area, diamete
     mids = 0.5 * (ex[:-1, 1] + ex[1:, 1])
     eq = float(np.median(0.5 * (mids[:-1] + mids[1:])))   # the decay's drift cancels in pairs
     amp = np.abs(ex[:, 1] - eq)
-    n = len(amp)
-    while n > 1 and amp[n - 1] <= min_amplitude:   # turns lost in the noise end the record
-        n -= 1
+    low = np.flatnonzero(amp <= min_amplitude)
+    n = int(low[0]) if len(low) else len(amp)   # the first turn lost in the noise ends the record
     ex, amp = ex[:n], amp[:n]
     if n < 4:
         raise ValueError(f"only {n} turning points stand above the noise ({min_amplitude:.3g} m); "
