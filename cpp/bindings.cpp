@@ -189,6 +189,10 @@ PYBIND11_MODULE(_core, m) {
         })
         .def("vorticity", [](Simulation& s) { auto v = s.vorticity(); auto a = arr(v); return a.reshape({(py::ssize_t)s.size(), (py::ssize_t)3}); })
         .def("probe_pressure", [](Simulation& s, Arr px, Arr py_, Arr pz) { return arr(s.probe_pressure(vec(px), vec(py_), vec(pz))); })
+        .def("surface_elevation", [](Simulation& s, Arr gx, Arr gy, double z_bottom, double z_top) {
+                 return arr(s.surface_elevation(vec(gx), vec(gy), z_bottom, z_top));
+             }, py::arg("x"), py::arg("y"), py::arg("z_bottom"), py::arg("z_top"),
+             "free-surface z at gauges (x, y) [WV-3] (NaN where dry)")
         .def("neighbour_counts", [](Simulation& s, bool brute) { return arr(s.neighbour_counts(brute)); })
         .def("fluid_momentum", &Simulation::fluid_momentum)
         .def("precision_study", [](Simulation& s) {

@@ -112,6 +112,26 @@ def decay_figure(s, r, title):
     return fig
 
 
+def waves_figure(t, eta, gauges, res, title):
+    """Surface elevation at the flume's gauges against time, the analysed windows shaded."""
+    names = list(gauges)
+    fig, axes = plt.subplots(len(names), 1, figsize=(8, 1.6 * len(names) + 1), sharex=True)
+    h = res["height_target"]
+    for ax, (j, name) in zip(axes, enumerate(names)):
+        g = res["gauges"][name]
+        ax.plot(t, eta[:, j], lw=0.8)
+        ax.axhline(0.5 * h, color="0.5", ls=":", lw=0.8)
+        ax.axhline(-0.5 * h, color="0.5", ls=":", lw=0.8)
+        ax.axvspan(g["t_on"], t[-1] if len(t) else g["t_on"], color="0.92", zorder=-1)
+        label = f"{name}, x = {g['x']:.3g} m" + (f": H = {g['height']:.3g} m" if g["height"] is not None else "")
+        ax.set_ylabel("eta [m]")
+        ax.text(0.01, 0.85, label, transform=ax.transAxes, fontsize=8)
+        ax.grid(alpha=0.3)
+    axes[0].set_title(title + f" (dotted: target +-H/2 = {0.5 * h:g} m)")
+    axes[-1].set_xlabel("time t [s]")
+    return fig
+
+
 def vorticity_figure(snap, title):
     """Vorticity (out-of-plane component) in the slice through the body axis (paper fig. 3 kind)."""
     fig, ax = plt.subplots(figsize=(8, 4))

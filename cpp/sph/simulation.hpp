@@ -151,6 +151,31 @@ public:
         return out;
     }
 
+    // Free-surface elevation at gauges (x, y) [WV-3]: scanning up from z_bottom in steps of
+    // dp/4 to the first z where the fluid's Shepard sum sum_b (m_b/rho_b) W drops under 0.5
+    // (spray above the surface does not count), the level where the sum is 0.5 interpolated
+    // linearly within that step (the step alone would quantise the record). NaN where dry.
+    std::vector<double> surface_elevation(const std::vector<double>& gx_, const std::vector<double>& gy_,
+                                          double z_bottom, double z_top) {
+        std::vector<double> out(gx_.size(), std::numeric_limits<double>::quiet_NaN());
+        const double step = 0.25 * p.dp;
+#pragma omp parallel for schedule(dynamic, 1)
+        for (std::int64_t g = 0; g < static_cast<std::int64_t>(gx_.size()); ++g) {
+            bool wet = false;
+            double prev = 0.0;
+            for (double zq = z_bottom; zq <= z_top; zq += step) {
+                double sum = 0.0;
+                for_point_neighbours(gx_[g], gy_[g], zq, -1, true,
+                                     [&](std::int64_t b, double, double, double, double r2, double, double, double) {
+                    sum += kernel.w(std::sqrt(r2)) * pm_[b] / rho[b];
+                });
+                if (sum >= 0.5) { wet = true; out[g] = zq; prev = sum; }
+                else if (wet) { out[g] += step * (prev - 0.5) / (prev - sum); break; }
+            }
+        }
+        return out;
+    }
+
     // Vorticity (SPH curl of the velocity) of fluid particles: (wx, wy, wz) per particle.
     std::vector<double> vorticity() {
         std::size_t n = size();

@@ -1,4 +1,4 @@
-"""The SPH commands: simulate, forced-heave, decay."""
+"""The SPH commands: simulate, forced-heave, decay, waves."""
 from __future__ import annotations
 
 import sys
@@ -140,3 +140,25 @@ def decay(case, dim, offset, dp, d_over_dp, n_periods, b_pto, coulomb, spring, m
     command.command(case, dim=dim, offset=offset, d_over_dp=d_over_dp, dp=dp, n_periods=n_periods, b_pto=b_pto,
                     coulomb=coulomb, spring=spring, mass=mass, hold=hold, checkpoint_every=checkpoint_every,
                     use_bem=use_bem, bem_file=bem_file, out=out, as_json=as_json, quiet=quiet)
+
+
+@cli.command()
+@case_argument
+@click.option("--height", type=float, default=None, help="Wave height H [m] (default: case waves.height).")
+@click.option("--period", type=float, default=None, help="Wave period T [s] (default: case waves.period).")
+@click.option("--dp", type=float, default=None, help="Particle spacing [m].")
+@click.option("--h-over-dp", type=float, default=None, help="Resolution H/dp (default 8).")
+@click.option("--periods", "n_periods", type=int, default=12, show_default=True, help="Wave periods simulated.")
+@click.option("--checkpoint-every", type=float, default=None, metavar="SECONDS",
+              help="Wall time between checkpoints of the run, with --out (default 600).")
+@click.option("-q", "--quiet", is_flag=True, help="No progress line.")
+@output_options
+def waves(case, height, period, dp, h_over_dp, n_periods, checkpoint_every, quiet, out, as_json, verbose):
+    """SPH wave flume (2D, docs/waves.md): a piston wave maker [WV-1], a beach; wave height and
+    period at the gauges against the target, and the reflection coefficient [WV-4].
+
+    Example: wecpipe waves cases/cylinder2.toml --h-over-dp 8 --out results/waves
+    """
+    from ..waves import command
+    command.command(case, height=height, period=period, dp=dp, h_over_dp=h_over_dp, n_periods=n_periods,
+                    checkpoint_every=checkpoint_every, out=out, as_json=as_json, quiet=quiet)

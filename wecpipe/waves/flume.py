@@ -1,0 +1,102 @@
+"""The empty flume's run and its analysis: the surface elevation at every gauge through the
+run, then per gauge the wave height (first harmonic and zero up-crossing) and period over the
+steady part of the record, and the reflection coefficient from the three reflection gauges
+[WV-4].
+"""
+from __future__ import annotations
+
+import math
+import time as _time
+from dataclasses import dataclass
+
+import numpy as np
+
+from .. import sph
+from ..forced_heave.experiment import STATE_FIELDS
+from . import tank, theory
+
+SAMPLES_PER_PERIOD = 40
+
+
+@dataclass
+class FlumeRun:
+    time: np.ndarray
+    elevation: np.ndarray    # (samples, gauges) [m]
+    wall_time: float
+    steps: int
+    interrupted: bool
+
+
+def run(fl: tank.Flume, t_end, *, progress=None, resume=None, checkpoint=None, checkpoint_every=600.0) -> FlumeRun:
+    """Run the flume to t_end, sampling the gauges SAMPLES_PER_PERIOD times a period;
+    checkpoint(state) about every checkpoint_every seconds of wall time and on Ctrl-C, and
+    run(..., resume=state) continues from such a state."""
+    sim = tank.make_simulation(fl)
+    times, etas, wall0 = [], [], 0.0
+    if resume is not None:
+        sim.restore(*(np.asarray(resume[k], dtype=float) for k in STATE_FIELDS), float(resume["time"]),
+                    int(resume["steps"]))
+        times, etas = list(resume["gauge_time"]), [np.asarray(e) for e in resume["elevation"]]
+        wall0 = float(resume["wall_time"])
+    t0 = _time.perf_counter()
+
+    def gauge(s):
+        times.append(s.time)
+        etas.append(tank.elevations(s, fl))
+
+    def state(s):
+        arr = s.arrays()
+        order = np.argsort(arr["id"])
+        return {**{k: np.asarray(arr[k])[order] for k in STATE_FIELDS}, "time": s.time, "steps": s.steps,
+                "wall_time": wall0 + _time.perf_counter() - t0, "gauge_time": np.asarray(times),
+                "elevation": np.asarray(etas).reshape(len(times), len(fl.gauges))}
+    last = [t0]
+
+    def monitor(s, rate, eta):
+        if progress:
+            progress(s, rate, eta)
+        if checkpoint is not None and _time.perf_counter() - last[0] >= checkpoint_every:
+            checkpoint(state(s))
+            last[0] = _time.perf_counter()
+    stats = sph.run(sim, t_end, every=fl.period / SAMPLES_PER_PERIOD, callback=gauge, progress=monitor,
+                    report_every=min(1.0, checkpoint_every))
+    if stats.interrupted and checkpoint is not None:
+        checkpoint(state(sim))
+    return FlumeRun(np.asarray(times), np.asarray(etas).reshape(len(times), len(fl.gauges)),
+                    wall0 + _time.perf_counter() - t0, sim.steps, stats.interrupted)
+
+
+def arrival(fl: tank.Flume, x):
+    """When the wave at x is steady: the ramp, the travel at the group velocity, one period more."""
+    kd = fl.wavenumber * fl.depth
+    cg = 0.5 * fl.omega / fl.wavenumber * (1 + (2 * kd / math.sinh(2 * kd) if kd < 350 else 0.0))
+    return (fl.ramp_periods + 1.0) * fl.period + x / cg
+
+
+def analyse(fl: tank.Flume, t, eta):
+    """Per gauge: first-harmonic height 2|A|, zero up-crossing height and period, mean level
+    and the window [t_on, end] analysed; the reflection [WV-4] over the window of the last
+    reflection gauge; None entries where the record is shorter than two periods."""
+    out = {"gauges": {}, "reflection": None}
+    amps = {}
+    for j, (name, x) in enumerate(fl.gauges.items()):
+        t_on = arrival(fl, x)
+        sel = (t >= t_on) & np.isfinite(eta[:, j])
+        row = {"x": x, "t_on": t_on, "height": None, "height_zero_crossing": None, "period": None, "mean": None}
+        if np.sum(sel) >= 2 * SAMPLES_PER_PERIOD:
+            a, c = theory.harmonic(t[sel], eta[sel, j], fl.omega)
+            tz, hz = theory.zero_up_crossing(t[sel], eta[sel, j])
+            row.update(height=2 * abs(a), height_zero_crossing=hz, period=tz, mean=c,
+                       height_ratio=2 * abs(a) / fl.height, period_ratio=tz / fl.period if math.isfinite(tz) else None)
+            amps[name] = a
+        out["gauges"][name] = row
+    names = ("mf1", "mf2", "mf3")
+    t_mf = max(arrival(fl, fl.gauges[n]) for n in names)
+    sel = t >= t_mf
+    if np.sum(sel) >= 2 * SAMPLES_PER_PERIOD:
+        idx = [list(fl.gauges).index(n) for n in names]
+        b = [theory.harmonic(t[sel], eta[sel, i], fl.omega)[0] for i in idx]
+        ai, ar, kr = theory.mansard_funke([fl.gauges[n] for n in names], b, fl.wavenumber)
+        out["reflection"] = {"incident_height": 2 * ai, "reflected_height": 2 * ar, "coefficient": kr,
+                             "t_on": t_mf}
+    return out

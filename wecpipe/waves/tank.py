@@ -1,0 +1,131 @@
+"""The 2D wave flume (SPEC section 8): a piston wave maker at x = 0 driven by first-order
+theory [WV-1] with a ramp, water of the case's depth, a damping-zone beach at the far end, and
+wave gauges [WV-3].
+
+Layout, from the paddle: the body's position x_body = 1.5 wavelengths (at least one from the
+paddle, with room for the three reflection gauges before it), then one wavelength of clear
+water, then the beach over 1.5 wavelengths, where the fluid velocity is relaxed at a rate that
+rises with the square of the distance into it. Still level z = 0, floor z = -depth (in whole
+dp, so that the still level is exact). The SPH numerics are the case's forced-heave settings.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .. import sph
+from ..cases import Case, CaseError
+from . import theory
+
+MAX_PARTICLES = 3e7
+BODY_WAVELENGTHS, CLEAR_WAVELENGTHS, BEACH_WAVELENGTHS = 1.5, 1.0, 1.5
+
+
+@dataclass(frozen=True)
+class Flume:
+    dp: float
+    depth: float
+    height: float
+    period: float
+    wavenumber: float
+    stroke: float
+    length: float
+    x_body: float
+    beach: tuple               # (x0, x1) of the damping zone
+    gauges: dict               # name -> x [m]
+    motion: tuple              # (t, x_p, v_p) of the piston
+    settings: sph.SolverSettings
+    particles: sph.ParticleSet
+    ramp_periods: float
+
+    @property
+    def wavelength(self):
+        return 2 * math.pi / self.wavenumber
+
+    @property
+    def omega(self):
+        return 2 * math.pi / self.period
+
+
+def gauge_positions(x_body, wavelength, depth):
+    """The gauges: at the paddle (a tenth of a wavelength in front of it), "near" (two depths
+    out, where the paddle's evanescent modes have decayed to exp(-2 pi); at most half a
+    wavelength), three for the
+    reflection analysis before the body (spacings lambda/10 and lambda/4 from the first, inside
+    Mansard and Funke's advice: x12 near lambda/10, lambda/6 < x13 < lambda/3 and away from
+    lambda/5 and 3 lambda/10), and at the body's position."""
+    x1 = x_body - 0.5 * wavelength
+    return {"paddle": 0.1 * wavelength, "near": min(2 * depth, 0.5 * wavelength), "mf1": x1, "mf2": x1 + 0.1 * wavelength, "mf3": x1 + 0.25 * wavelength,
+            "body": x_body}
+
+
+def setup(case: Case, *, height=None, period=None, dp=None, h_over_dp=None, periods=10.0, ramp_periods=2.0) -> Flume:
+    """The empty flume of `case` for a regular wave of height H and period T (default: the
+    case's [waves]); dp from --dp or H/dp (default 8)."""
+    w, fh, g = case.waves, case.forced_heave, case.water.gravity
+    H = w.height if height is None else float(height)
+    T = w.period if period is None else float(period)
+    for name, v in (("height", H), ("period", T)):
+        if not (math.isfinite(v) and v > 0):
+            raise CaseError(f"{name} = {v!r}: must be a finite number > 0")
+    if not math.isfinite(case.water.depth):
+        raise CaseError("water.depth = inf: a wave flume needs a finite depth")
+    if dp is None:
+        n = 8.0 if h_over_dp is None else float(h_over_dp)
+        if not (math.isfinite(n) and 1 <= n <= 200):
+            raise CaseError(f"h_over_dp = {n!r}: must be from 1 to 200")
+        dp = H / n
+    if not (math.isfinite(dp) and dp > 0):
+        raise CaseError(f"dp = {dp!r}: must be a finite number > 0 [m]")
+    depth = max(round(case.water.depth / dp), 4) * dp
+    omega = 2 * math.pi / T
+    stroke, k, *_ = theory.piston_motion(H, T, depth, g, T)
+    lam = 2 * math.pi / k
+    if H / lam > 0.142 * math.tanh(k * depth):
+        raise CaseError(f"height = {H:g} m: steeper than the breaking limit H/L = 0.142 tanh(kd) "
+                        f"({0.142 * math.tanh(k * depth) * lam:.3g} m at T = {T:g} s, depth {depth:g} m)")
+    x_body = BODY_WAVELENGTHS * lam
+    beach0 = x_body + CLEAR_WAVELENGTHS * lam
+    length = math.ceil((beach0 + BEACH_WAVELENGTHS * lam) / dp) * dp
+    n_est = length * depth / dp ** 2
+    if n_est > MAX_PARTICLES:
+        raise CaseError(f"the flume would hold about {n_est:.3g} particles (length {length:.3g} m, depth "
+                        f"{depth:.3g} m, dp = {dp:.3g} m): more than {MAX_PARTICLES:.0e}; coarsen dp")
+    t_end = float(periods) * T
+    stroke, k, t, xp, vp = theory.piston_motion(H, T, depth, g, t_end + T, ramp_periods)
+    coefh = 1.0
+    layers = sph.wall_layers(dp, 2, coefh)
+    back = math.ceil((0.5 * stroke + layers * dp) / dp + 1) * dp   # the floor reaches behind the paddle
+    top = 0.5 * H + max(4 * dp, 0.3 * depth)
+    water = sph.lattice((0.0, 0.0, -depth), (length, 0.0, 0.0), dp, 2)
+    walls = sph.box_walls((-back, 0.0, -depth), (length, 0.0, top), dp, 2, layers)
+    wall_ghost = sph.box_wall_ghosts(walls, (-back, 0.0, -depth), (length, 0.0, top), 2)
+    paddle = sph.lattice((-layers * dp, 0.0, -depth), (0.0, 0.0, top), dp, 2)
+    paddle_ghost = np.zeros_like(paddle)
+    paddle_ghost[:, 0] = -2 * paddle[:, 0]   # mirrored through the paddle's face x = 0
+    c0 = fh.coefsound * math.sqrt(g * depth)
+    st = sph.SolverSettings(dim=2, dp=dp, c0=c0, coefh=coefh, rho0=case.water.density, gravity=g,
+                            alpha=fh.alpha, boundary=fh.boundary, lo=(-back, 0.0, -depth), hi=(length, 0.0, top),
+                            damping=((beach0, length),), damping_rate=3.0 * omega)
+    ps = sph.assemble([(water, sph.FLUID, -1), (walls, sph.WALL, -1, wall_ghost),
+                       (paddle, sph.MOVING, 0, paddle_ghost)], dp, 2, case.water.density, g, st.eos_b, 0.0)
+    return Flume(dp, depth, H, T, k, stroke, length, x_body, (beach0, length), gauge_positions(x_body, lam, depth),
+                 (t, xp, vp), st, ps, ramp_periods)
+
+
+def make_simulation(fl: Flume):
+    """The C++ simulation of the flume with the paddle's motion set."""
+    sim = sph.make_simulation(fl.settings, fl.particles)
+    t, xp, vp = fl.motion
+    z = np.zeros_like(t)
+    sim.set_motion(0, t, xp, z, z, vp, z, z, [0.0, 0.0, 0.0])
+    return sim
+
+
+def elevations(sim, fl: Flume):
+    """Surface elevation at the flume's gauges, in their order [m]."""
+    x = np.array(list(fl.gauges.values()), float)
+    top = fl.settings.hi[2]
+    return np.asarray(sim.surface_elevation(x, np.zeros_like(x), -fl.depth + 0.25 * fl.dp, top - fl.dp))
