@@ -157,3 +157,34 @@ def test_atomic_writes_leave_nothing_behind_and_take_the_usual_mode(tmp_path):
             raise RuntimeError("crash")
     assert json.loads(target.read_text()) == {"a": 1}
     assert sorted(p.name for p in tmp_path.iterdir()) == ["r.json"]
+
+
+@pytest.mark.parametrize("name", ["../../escape", "a/b", "x" * 300, ".hidden", "sp ace", ""])
+def test_a_case_name_that_would_leave_out_is_refused(tmp_path, name):
+    # the name becomes part of every output file's name: it must be one safe path component,
+    # for the SPH cases and the body cases alike; the error is one line, exit 2, nothing written
+    import re
+    sph_text = re.sub(r'^name = "tiny"', f"name = {json.dumps(name)}", TINY, flags=re.M)
+    body_text = f'name = {json.dumps(name)}\n[body]\nshape = "sphere"\ndiameter = 1.0\n'
+    for cmd, text in ((["simulate"], sph_text), (["bem", "--no-cache"], body_text)):
+        case = tmp_path / "c.toml"
+        case.write_text(text)
+        out = tmp_path / "deep" / "o"
+        r = CliRunner().invoke(cli, [*cmd, str(case), "--out", str(out)])
+        assert r.exit_code == 2 and "name = " in r.stderr and "Traceback" not in r.output, (cmd, r.output)
+        assert len(r.stderr.strip().splitlines()) == 1
+        assert not (tmp_path / "deep").exists() and not list(tmp_path.parent.glob("escape*"))
+
+
+@pytest.mark.parametrize("gauges,what", [
+    ('[[gauge]]\nname = "time"\nposition = [0.2, 0.0, 0.1]\n', "not 'time'"),
+    ('[[gauge]]\nname = "g"\nposition = [0.2, 0.0, 0.1]\n[[gauge]]\nname = "g"\nposition = [0.1, 0.0, 0.1]\n',
+     "unique"),
+    ('[[gauge]]\nname = "g"\nposition = [0.2, "a", 0.1]\n', "three finite numbers"),
+    ('[[gauge]]\nname = "g"\nposition = [0.2, [0.0], 0.1]\n', "three finite numbers"),
+])
+def test_bad_gauges_are_refused_before_the_run(tmp_path, gauges, what):
+    text = TINY.split("[[gauge]]")[0] + gauges
+    with pytest.raises(Exception) as exc:
+        parse_sph_case(text, "g.toml")
+    assert what in str(exc.value) and type(exc.value).__name__ in ("CaseError", "InputError")

@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from . import sph
-from .errors import InputError
+from .errors import InputError, check_name
 
 
 class CaseError(InputError):
@@ -327,8 +327,10 @@ def parse_case(text: str, fname: str = "<case>") -> Case:
             raise CaseError(f"{fname}: {key} = {raw[key]!r}: unknown key (allowed: name, "
                             + ", ".join(f"[{s}]" for s in _SECTIONS) + ")")
     name = raw.get("name", Path(fname).stem)
-    if not isinstance(name, str) or not name:
-        raise CaseError(f"{fname}: name = {name!r}: must be a non-empty string")
+    try:
+        check_name(name, f"{fname}: name")
+    except InputError as exc:
+        raise CaseError(str(exc)) from None
 
     # [water]
     s = _Section(fname, "water", raw.get("water"))

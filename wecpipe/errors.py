@@ -17,3 +17,19 @@ class ConvergenceError(RuntimeError):
 
 class SimulationError(RuntimeError):
     """An SPH run stopped on an instability check; the message names step, particle and cause."""
+
+
+_SAFE = frozenset("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789._-")
+
+
+def check_name(value, where, *, max_len=100):
+    """A name that becomes part of output file names: one safe path component (letters,
+    digits, '.', '_', '-'; not starting with '.'; at most max_len characters), so that no
+    output leaves --out. Returns it; raises InputError naming `where` otherwise."""
+    ok = (isinstance(value, str) and 0 < len(value) <= max_len and not value.startswith(".")
+          and set(value) <= _SAFE)
+    if not ok:
+        shown = value if not isinstance(value, str) or len(value) <= 60 else value[:57] + "..."
+        raise InputError(f"{where} = {shown!r}: must be 1 to {max_len} letters, digits, '.', '_' or '-', "
+                         "not starting with '.' (it names the output files)")
+    return value

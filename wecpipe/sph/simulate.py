@@ -24,6 +24,7 @@ import numpy as np
 from .. import sph
 from ..io import particles as particles_io
 from ..cases import CaseError, _Section
+from ..errors import check_name
 
 
 @dataclass(frozen=True)
@@ -80,7 +81,7 @@ def parse_sph_case(text: str, fname: str = "<case>") -> SphCase:
     for k in raw:
         if k not in allowed:
             raise CaseError(f"{fname}: {k} = {raw[k]!r}: unknown key (allowed: {', '.join(sorted(allowed))})")
-    name = raw.get("name", Path(fname).stem)
+    name = check_name(raw.get("name", Path(fname).stem), f"{fname}: name")
     s = _Section(fname, "solver", raw.get("solver"))
     dim = int(s.choice("dim", 2, (2, 3)))
     dp = s.number("dp", gt=0, unit="m", required=True)
@@ -131,8 +132,13 @@ def parse_sph_case(text: str, fname: str = "<case>") -> SphCase:
         kind = gs.choice("kind", "pressure", ("pressure", "elevation"))
         pos = gs.table.get("position")
         gs.used.add("position")
-        if not (isinstance(pos, list) and len(pos) == 3):
-            raise CaseError(f"{fname}: gauge[{i}].position = {pos!r}: must be [x, y, z] in m")
+        if not (isinstance(pos, list) and len(pos) == 3 and all(
+                isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x) for x in pos)):
+            raise CaseError(f"{fname}: gauge[{i}].position = {pos!r}: must be [x, y, z], three finite numbers in m")
+        check_name(gname, f"{fname}: gauge[{i}].name")
+        if gname == "time" or gname in {g[0] for g in gauges}:
+            raise CaseError(f"{fname}: gauge[{i}].name = {gname!r}: must be unique and not 'time' "
+                            "(it names a series of the output)")
         gs.finish()
         gauges.append((str(gname), kind, tuple(float(x) for x in pos)))
     surface = max(f[1][2] for f in fluids)
