@@ -44,6 +44,8 @@ def case():
 
 
 def _run(case, t_after, **kw):
+    # held for the default quarter period: a hold of 0.1 s leaves the start-up transient of the
+    # fluid force, and the body at rest then moves 11 mm (measured)
     ds = decay.setup(case, dim="axi", **kw)
     return ds, decay.run(ds, ds.hold + t_after).series
 
@@ -109,7 +111,7 @@ def test_axisymmetric_decay_period_against_bem(case):
     # own frequency: within 3 % (measured +0.5 % at D/dp = 10)
     from wecpipe.bem import hydro
     from wecpipe.floating.command import bem_period
-    ds, s = _run(case, 2.5 * 1.2, offset=0.06)
+    ds, s = _run(case, 2.2 * 1.2, offset=0.06)
     fit = decay.fit_decay(s["time"], s["heave"], s["velocity"], t_from=ds.hold, period_estimate=ds.period_estimate,
                           stiffness=ds.stiffness, rho=1000.0, area=case.body.waterplane_area, diameter=0.3)
     coeffs, _ = hydro.bem(case)
