@@ -5,8 +5,9 @@ SPH 1.5 (SPEC section 1). Runs are stored in results/bench_decay and read back o
 
     python benchmarks/decay_cylinder2.py [D/dp ...]      (default 10 20)
 
-Cost: about 1.1e6 particle-steps/s on two cores; D/dp = 20 is about 21k particles and 69k
-steps (some 22 min), D/dp = 10 about 3 min.
+Cost at about 1.0e6 particle-steps/s on two cores: D/dp = 10 is 5.7k particles and 34k steps
+(3 min); D/dp = 20 21k particles and 68k steps (25 min); D/dp = 40 would be about 85k
+particles and 136k steps (about 3 h: not run).
 """
 import sys
 

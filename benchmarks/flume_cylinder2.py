@@ -4,8 +4,8 @@ coefficient [WV-4], at the H/dp given. Runs are stored in results/bench_flume.
 
     python benchmarks/flume_cylinder2.py [H/dp ...]      (default 5)
 
-Cost: about 1.8e6 particle-steps/s on two cores; H/dp = 5 is about 10k particles and 53k
-steps over 12 periods (some 5 min), H/dp = 8 about 26k particles and 85k steps (some 20 min).
+Cost at about 1.9e6 particle-steps/s on two cores: H/dp = 5 is 11k particles and 79k steps
+over 12 periods (8 min); H/dp = 8 about 28k particles and 127k steps (about 30 min).
 """
 import sys
 
