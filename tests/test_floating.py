@@ -142,3 +142,23 @@ def test_decay_command_writes_reads_back_and_rejects_bad_input(case, tmp_path):
     r = CliRunner().invoke(cli, args)
     again = json.loads(r.stdout)
     assert "not repeated" in r.stderr and again["final_heave"] == first["final_heave"]
+
+
+def test_a_resumed_decay_follows_the_uninterrupted_one(case, tmp_path):
+    # a state saved mid-run (through the checkpoint file format of io.runstate) and continued
+    # gives the uninterrupted run's heave and series: the state between two steps is all the
+    # solver and the body carry (the summation order after the re-sort is the only difference;
+    # 1e-8 of the offset leaves room for it over a few hundred steps)
+    from wecpipe.io import runstate
+    ds = decay.setup(case, dim="axi", offset=0.06, hold=0.05, pto=fbody.PtoSpec(damping=20.0, friction=5.0))
+    saved = []
+    full = decay.run(ds, 0.3, checkpoint=saved.append, checkpoint_every=0.0)
+    mid = next(st for st in saved if 0.1 < st["time"] < 0.25)
+    path = tmp_path / ".run.checkpoint.h5"
+    runstate.save(path, "k", mid)
+    assert runstate.load(path, "other", ds.fs.particles.n) is None
+    back = runstate.load(path, "k", ds.fs.particles.n)
+    again = decay.run(ds, 0.3, resume=back)
+    assert len(again.series["time"]) == len(full.series["time"])
+    np.testing.assert_allclose(again.series["heave"], full.series["heave"], rtol=0, atol=1e-8 * 0.06)
+    np.testing.assert_allclose(again.series["time"], full.series["time"], rtol=1e-9)

@@ -10,16 +10,14 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-import sys
-import time as _time
 
 import click
 import numpy as np
 
 from .. import io
+from ..io import runstate
 from ..cases import load_case
-from ..errors import InputError, SimulationError
-from ..forced_heave.experiment import STATE_FIELDS
+from ..errors import InputError
 from ..forced_heave.output import echo
 from . import body as fbody
 from . import decay
@@ -33,40 +31,6 @@ def run_key(case, ds: decay.DecaySetup, t_end):
               "mass": ds.mass, "hold": ds.hold, "t_end": t_end, "pto": [ds.pto.damping, ds.pto.friction,
                                                                         ds.pto.stiffness]}
     return hashlib.sha256(json.dumps(fields, sort_keys=True).encode()).hexdigest()[:16]
-
-
-def _save_checkpoint(path, key, st):
-    import h5py
-    with io.atomic_path(path) as tmp:
-        with h5py.File(tmp, "w") as f:
-            f.attrs["run_key"] = key
-            for k in ("time", "steps", "wall_time"):
-                f.attrs[k] = st[k]
-            for k in STATE_FIELDS:
-                f.create_dataset(k, data=np.asarray(st[k]))
-            g = f.create_group("body")
-            for k, v in st["body"].items():
-                g.attrs[k] = v
-            s = f.create_group("series")
-            for k in fbody.SERIES:
-                s.create_dataset(k, data=st["series"][k])
-
-
-def _load_checkpoint(path, key, n):
-    import h5py
-    if not path.exists():
-        return None
-    try:
-        with h5py.File(path, "r") as f:
-            if f.attrs.get("run_key") != key or f["x"].shape[0] != n:
-                return None
-            st = {k: f[k][:] for k in STATE_FIELDS}
-            st.update(time=float(f.attrs["time"]), steps=int(f.attrs["steps"]), wall_time=float(f.attrs["wall_time"]),
-                      body={k: f["body"].attrs[k] for k in ("z", "w", "stuck", "direction")},
-                      series={k: f["series"][k][:] for k in fbody.SERIES})
-            return st
-    except (OSError, KeyError):
-        return None
 
 
 def _cached(path, key):
@@ -149,33 +113,11 @@ def command(case_path, *, dim, offset, d_over_dp, dp, n_periods, b_pto, coulomb,
 
 
 def _run(ds, t_end, path, key, checkpoint_every, as_json, quiet):
-    ckpt = path.with_name(f".{path.stem}.checkpoint.h5") if path is not None else None
-    resume = _load_checkpoint(ckpt, key, ds.fs.particles.n) if ckpt is not None else None
-    if resume is not None:
-        echo(f"  continuing from the checkpoint at t = {resume['time']:.4g} s ({ckpt})", as_json)
-    t_start, t0 = (resume["time"] if resume is not None else 0.0), _time.perf_counter()
-    tty = sys.stderr.isatty()
-
-    def progress(sim, rate, _eta):
-        el = _time.perf_counter() - t0
-        eta = (t_end - sim.time) * el / max(sim.time - t_start, 1e-12)
-        line = f"  t = {sim.time:.3f} / {t_end:.3f} s, {rate:.0f} steps/s, ETA {eta:.0f} s"
-        click.echo(f"\r{line}   " if tty else line, err=True, nl=not tty)
-    saver = (lambda st: _save_checkpoint(ckpt, key, st)) if ckpt is not None else None
-    every = CHECKPOINT_EVERY if checkpoint_every is None else checkpoint_every
-    try:
-        r = decay.run(ds, t_end, progress=None if quiet else progress, resume=resume, checkpoint=saver,
-                      checkpoint_every=every)
-    except RuntimeError as exc:
-        kept = f"; the last checkpoint stays in {ckpt}" if ckpt is not None and ckpt.exists() else ""
-        raise SimulationError(f"decay: {exc}; no result was written{kept}") from None
-    if not quiet and tty:
-        click.echo("", err=True)
-    if r.interrupted:
-        if ckpt is not None:
-            echo(f"  stopped at t = {r.series['time'][-1]:.4g} s; the state is saved in {ckpt} and the same "
-                 "command continues from it", as_json)
-        raise KeyboardInterrupt
+    def run(**kw):
+        return decay.run(ds, t_end, **kw)
+    r = runstate.checkpointed(run, path=path, key=key, n=ds.fs.particles.n, t_end=t_end,
+                              every=CHECKPOINT_EVERY if checkpoint_every is None else checkpoint_every,
+                              quiet=quiet, say=lambda m: echo(m, as_json), what="decay")
     return r.series, r.wall_time, r.steps
 
 
@@ -211,7 +153,7 @@ def _write(case, ds, series, result, path, as_json):
     meta = {"dim": ds.fs.dim, "geometry": ds.fs.geometry, "dp": ds.fs.dp, "particles": ds.fs.counts["total"]}
     io.write_hdf5(path, case, {k: v for k, v in result.items() if k != "extrema"}, series=series,
                   units=fbody.UNITS, meta=meta)
-    path.with_name(f".{path.stem}.checkpoint.h5").unlink(missing_ok=True)
+    runstate.checkpoint_path(path).unlink(missing_ok=True)
     echo(f"wrote {path}", as_json)
     csv = path.with_suffix(".csv")
     io.write_csv(csv, {f"{k} [{fbody.UNITS[k]}]": series[k] for k in fbody.SERIES})

@@ -11,16 +11,14 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-import sys
-import time as _time
 
 import click
 import numpy as np
 
 from .. import io
+from ..io import runstate
 from ..cases import load_case
-from ..errors import InputError, SimulationError
-from ..forced_heave.experiment import STATE_FIELDS
+from ..errors import InputError
 from ..forced_heave.output import echo
 from . import flume, tank
 
@@ -32,32 +30,6 @@ def run_key(case, fl, t_end):
     fields = {"v": KEY_VERSION, "case": case.hash, "dp": fl.dp, "H": fl.height, "T": fl.period, "t_end": t_end,
               "ramp": fl.ramp_periods}
     return hashlib.sha256(json.dumps(fields, sort_keys=True).encode()).hexdigest()[:16]
-
-
-def _save_checkpoint(path, key, st):
-    import h5py
-    with io.atomic_path(path) as tmp:
-        with h5py.File(tmp, "w") as f:
-            f.attrs["run_key"] = key
-            for k in ("time", "steps", "wall_time"):
-                f.attrs[k] = st[k]
-            for k in STATE_FIELDS + ("gauge_time", "elevation"):
-                f.create_dataset(k, data=np.asarray(st[k]))
-
-
-def _load_checkpoint(path, key, n):
-    import h5py
-    if not path.exists():
-        return None
-    try:
-        with h5py.File(path, "r") as f:
-            if f.attrs.get("run_key") != key or f["x"].shape[0] != n:
-                return None
-            st = {k: f[k][:] for k in STATE_FIELDS + ("gauge_time", "elevation")}
-            st.update(time=float(f.attrs["time"]), steps=int(f.attrs["steps"]), wall_time=float(f.attrs["wall_time"]))
-            return st
-    except (OSError, KeyError):
-        return None
 
 
 def _cached(path, key, names):
@@ -107,31 +79,11 @@ def command(case_path, *, height, period, dp, h_over_dp, n_periods, checkpoint_e
 
 
 def _run(fl, t_end, path, key, checkpoint_every, as_json, quiet):
-    ckpt = path.with_name(f".{path.stem}.checkpoint.h5") if path is not None else None
-    resume = _load_checkpoint(ckpt, key, fl.particles.n) if ckpt is not None else None
-    if resume is not None:
-        echo(f"  continuing from the checkpoint at t = {resume['time']:.4g} s ({ckpt})", as_json)
-    t_start, t0, tty = (resume["time"] if resume is not None else 0.0), _time.perf_counter(), sys.stderr.isatty()
-
-    def progress(sim, rate, _eta):
-        eta = (t_end - sim.time) * (_time.perf_counter() - t0) / max(sim.time - t_start, 1e-12)
-        line = f"  t = {sim.time:.3f} / {t_end:.3f} s, {rate:.0f} steps/s, ETA {eta:.0f} s"
-        click.echo(f"\r{line}   " if tty else line, err=True, nl=not tty)
-    saver = (lambda st: _save_checkpoint(ckpt, key, st)) if ckpt is not None else None
-    try:
-        r = flume.run(fl, t_end, progress=None if quiet else progress, resume=resume, checkpoint=saver,
-                      checkpoint_every=CHECKPOINT_EVERY if checkpoint_every is None else checkpoint_every)
-    except RuntimeError as exc:
-        kept = f"; the last checkpoint stays in {ckpt}" if ckpt is not None and ckpt.exists() else ""
-        raise SimulationError(f"waves: {exc}; no result was written{kept}") from None
-    if not quiet and tty:
-        click.echo("", err=True)
-    if r.interrupted:
-        if ckpt is not None:
-            echo(f"  stopped at t = {r.time[-1] if len(r.time) else 0.0:.4g} s; the state is saved in {ckpt} and "
-                 "the same command continues from it", as_json)
-        raise KeyboardInterrupt
-    return r
+    def run(**kw):
+        return flume.run(fl, t_end, **kw)
+    return runstate.checkpointed(run, path=path, key=key, n=fl.particles.n, t_end=t_end,
+                                 every=CHECKPOINT_EVERY if checkpoint_every is None else checkpoint_every,
+                                 quiet=quiet, say=lambda m: echo(m, as_json), what="waves")
 
 
 def _write(case, fl, r, res, path, as_json):
@@ -139,7 +91,7 @@ def _write(case, fl, r, res, path, as_json):
     series = {"time": r.time, **{f"eta_{n}": r.elevation[:, j] for j, n in enumerate(fl.gauges)}}
     io.write_hdf5(path, case, res, series=series, units={k: ("s" if k == "time" else "m") for k in series},
                   meta={"dim": 2, "dp": fl.dp, "particles": fl.particles.n})
-    path.with_name(f".{path.stem}.checkpoint.h5").unlink(missing_ok=True)
+    runstate.checkpoint_path(path).unlink(missing_ok=True)
     echo(f"wrote {path}", as_json)
     csv = path.with_suffix(".csv")
     io.write_csv(csv, {f"{k} [{'s' if k == 'time' else 'm'}]": v for k, v in series.items()})

@@ -1,0 +1,107 @@
+"""Checkpoints and progress of an SPH command's run (the floating-body and wave commands): one
+format, written atomically beside the run's result file, keyed by the run's inputs.
+
+A state is a flat dict: numbers and strings go to HDF5 attributes, arrays to datasets, and a
+dict value to a group (its numbers as attributes, its arrays as datasets), read back as they
+were written.
+"""
+from __future__ import annotations
+
+import sys
+import time as _time
+
+import click
+import numpy as np
+
+from . import atomic_path
+
+
+def checkpoint_path(path):
+    """The checkpoint file of the result file `path`: .NAME.checkpoint.h5 beside it."""
+    return path.with_name(f".{path.stem}.checkpoint.h5")
+
+
+def _put(group, name, value):
+    if isinstance(value, dict):
+        g = group.create_group(name)
+        for k, v in value.items():
+            _put(g, k, v)
+    elif isinstance(value, (str, bool, int, float, np.integer, np.floating, np.bool_)):
+        group.attrs[name] = value
+    else:
+        group.create_dataset(name, data=np.asarray(value))
+
+
+def _get(group):
+    import h5py
+    out = {k: (v.item() if isinstance(v, np.generic) else v) for k, v in group.attrs.items()}
+    for k, v in group.items():
+        out[k] = _get(v) if isinstance(v, h5py.Group) else v[()]
+    return out
+
+
+def save(path, key, state):
+    """Write `state` under the run key `key`, atomically."""
+    import h5py
+    with atomic_path(path) as tmp:
+        with h5py.File(tmp, "w") as f:
+            f.attrs["run_key"] = key
+            for k, v in state.items():
+                _put(f, k, v)
+
+
+def load(path, key, n=None):
+    """The state saved for `key`, or None: no file, another run's, one whose particle arrays
+    ("x") are not n long, or unreadable."""
+    import h5py
+    if path is None or not path.exists():
+        return None
+    try:
+        with h5py.File(path, "r") as f:
+            if f.attrs.get("run_key") != key or (n is not None and f["x"].shape[0] != n):
+                return None
+            st = _get(f)
+    except (OSError, KeyError):
+        return None
+    st.pop("run_key", None)
+    return st
+
+
+def progress_line(t_end, t_start=0.0):
+    """A progress callback for sph.run: simulated time, steps/s and the ETA from the simulated
+    rate since t_start, on stderr; redrawn in place on a terminal, one line each otherwise."""
+    t0, tty = _time.perf_counter(), sys.stderr.isatty()
+
+    def progress(sim, rate, _eta):
+        eta = (t_end - sim.time) * (_time.perf_counter() - t0) / max(sim.time - t_start, 1e-12)
+        line = f"  t = {sim.time:.3f} / {t_end:.3f} s, {rate:.0f} steps/s, ETA {eta:.0f} s"
+        click.echo(f"\r{line}   " if tty else line, err=True, nl=not tty)
+    progress.finish = lambda: click.echo("", err=True) if tty else None
+    return progress
+
+
+def checkpointed(run, *, path, key, n, t_end, every, quiet, say, what):
+    """Run `run(progress=, resume=, checkpoint=, checkpoint_every=)` (a run function of the
+    floating-body or wave modules) with its checkpoint beside the result file `path` (None: no
+    checkpoints): continue from a saved state of this key, save every `every` seconds and on
+    Ctrl-C, say(msg) what happens. A run that stops on its state check becomes a
+    SimulationError naming `what`; an interrupted run, once saved, a KeyboardInterrupt."""
+    from ..errors import SimulationError
+    ckpt = checkpoint_path(path) if path is not None else None
+    resume = load(ckpt, key, n)
+    if resume is not None:
+        say(f"  continuing from the checkpoint at t = {resume['time']:.4g} s ({ckpt})")
+    progress = progress_line(t_end, resume["time"] if resume is not None else 0.0)
+    saver = (lambda st: save(ckpt, key, st)) if ckpt is not None else None
+    try:
+        r = run(progress=None if quiet else progress, resume=resume, checkpoint=saver, checkpoint_every=every)
+    except RuntimeError as exc:
+        kept = f"; the last checkpoint stays in {ckpt}" if ckpt is not None and ckpt.exists() else ""
+        raise SimulationError(f"{what}: {exc}; no result was written{kept}") from None
+    if not quiet:
+        progress.finish()
+    if r.interrupted:
+        if ckpt is not None:
+            say(f"  stopped; the state is saved in {ckpt} and the same command continues from it")
+        raise KeyboardInterrupt
+    return r
