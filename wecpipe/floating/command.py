@@ -151,19 +151,10 @@ def _analyse(case, ds, s, use_bem, bem_file, as_json):
 def _write(case, ds, series, result, path, as_json):
     from .. import plots
     meta = {"dim": ds.fs.dim, "geometry": ds.fs.geometry, "dp": ds.fs.dp, "particles": ds.fs.counts["total"]}
-    io.write_hdf5(path, case, {k: v for k, v in result.items() if k != "extrema"}, series=series,
-                  units=fbody.UNITS, meta=meta)
-    runstate.checkpoint_path(path).unlink(missing_ok=True)
-    echo(f"wrote {path}", as_json)
-    csv = path.with_suffix(".csv")
-    io.write_csv(csv, {f"{k} [{fbody.UNITS[k]}]": series[k] for k in fbody.SERIES})
-    echo(f"wrote {csv}", as_json)
     fig = plots.decay_figure(series, result, f"{case.name}: free decay, {ds.fs.geometry}, "
                                              f"D/dp = {result['d_over_dp']:.3g}, {ds.pto.label}")
-    png = path.with_suffix(".png")
-    io.save_figure(fig, png)
-    plots.close(fig)
-    echo(f"wrote {png}", as_json)
+    runstate.write_run(path, case, {k: v for k, v in result.items() if k != "extrema"}, series, fbody.UNITS, meta,
+                       fig, lambda m: echo(m, as_json))
 
 
 def _report(r, as_json):

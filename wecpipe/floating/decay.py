@@ -19,7 +19,7 @@ import numpy as np
 from .. import sph
 from ..cases import Case, CaseError
 from ..forced_heave import geometry
-from ..forced_heave.experiment import STATE_FIELDS
+from ..io import runstate
 from . import body as fbody
 
 
@@ -117,29 +117,17 @@ def run(ds: DecaySetup, t_end, *, progress=None, resume=None, checkpoint=None, c
     fbody.attach(sim, mass=ds.mass, scale=ds.fs.symmetry_factor, origin=ds.offset, release=ds.hold, pto=ds.pto)
     before, wall0 = None, 0.0
     if resume is not None:
-        sim.restore(*(np.asarray(resume[k], dtype=float) for k in STATE_FIELDS), float(resume["time"]),
+        sim.restore(*(np.asarray(resume[k], dtype=float) for k in runstate.PARTICLE_FIELDS), float(resume["time"]),
                     int(resume["steps"]))
         fbody.restore(sim, resume["body"])
         before, wall0 = resume["series"], float(resume["wall_time"])
     t0 = _time.perf_counter()
 
     def state(s):
-        arr = s.arrays()
-        order = np.argsort(arr["id"])
-        return {**{k: np.asarray(arr[k])[order] for k in STATE_FIELDS}, "time": s.time, "steps": s.steps,
-                "wall_time": wall0 + _time.perf_counter() - t0, "body": fbody.state(s),
-                "series": fbody.series(s, before)}
-    last = [t0]
-
-    def monitor(s, rate, eta):
-        if progress:
-            progress(s, rate, eta)
-        if checkpoint is not None and _time.perf_counter() - last[0] >= checkpoint_every:
-            checkpoint(state(s))
-            last[0] = _time.perf_counter()
-    stats = sph.run(sim, t_end, progress=monitor, report_every=min(1.0, checkpoint_every))
-    if stats.interrupted and checkpoint is not None:
-        checkpoint(state(sim))
+        return {**runstate.particle_state(s), "wall_time": wall0 + _time.perf_counter() - t0,
+                "body": fbody.state(s), "series": fbody.series(s, before)}
+    stats = runstate.run_saving(sim, t_end, state, progress=progress, checkpoint=checkpoint,
+                                checkpoint_every=checkpoint_every)
     return DecayRun(fbody.series(sim, before), wall0 + _time.perf_counter() - t0, sim.steps, stats.interrupted)
 
 

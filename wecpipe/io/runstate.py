@@ -105,3 +105,49 @@ def checkpointed(run, *, path, key, n, t_end, every, quiet, say, what):
             say(f"  stopped; the state is saved in {ckpt} and the same command continues from it")
         raise KeyboardInterrupt
     return r
+
+
+PARTICLE_FIELDS = ("x", "y", "z", "vx", "vy", "vz", "rho")
+
+
+def particle_state(sim):
+    """The particle state between two steps, in particle-id order, with time and step count
+    (what Simulation.restore takes back)."""
+    arr = sim.arrays()
+    order = np.argsort(arr["id"])
+    return {**{k: np.asarray(arr[k])[order] for k in PARTICLE_FIELDS}, "time": sim.time, "steps": sim.steps}
+
+
+def run_saving(sim, t_end, state, *, progress=None, checkpoint=None, checkpoint_every=600.0, **kw):
+    """sph.run to t_end with checkpoint(state(sim)) about every checkpoint_every seconds of wall
+    time and once more when interrupted; kw go to sph.run (every, callback). Returns its stats."""
+    from .. import sph
+    last = [_time.perf_counter()]
+
+    def monitor(s, rate, eta):
+        if progress:
+            progress(s, rate, eta)
+        if checkpoint is not None and _time.perf_counter() - last[0] >= checkpoint_every:
+            checkpoint(state(s))
+            last[0] = _time.perf_counter()
+    stats = sph.run(sim, t_end, progress=monitor, report_every=min(1.0, checkpoint_every), **kw)
+    if stats.interrupted and checkpoint is not None:
+        checkpoint(state(sim))
+    return stats
+
+
+def write_run(path, case, result, series, units, meta, figure, say):
+    """A finished run's files: PATH (.h5: the case, series with units, /result), the CSV and the
+    PNG of `figure` beside it, each written atomically; the run's checkpoint goes."""
+    from . import save_figure, write_csv, write_hdf5
+    from .. import plots
+    write_hdf5(path, case, result, series=series, units=units, meta=meta)
+    checkpoint_path(path).unlink(missing_ok=True)
+    say(f"wrote {path}")
+    csv = path.with_suffix(".csv")
+    write_csv(csv, {f"{k} [{units[k]}]": v for k, v in series.items()})
+    say(f"wrote {csv}")
+    png = path.with_suffix(".png")
+    save_figure(figure, png)
+    plots.close(figure)
+    say(f"wrote {png}")

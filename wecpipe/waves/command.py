@@ -89,19 +89,10 @@ def _run(fl, t_end, path, key, checkpoint_every, as_json, quiet):
 def _write(case, fl, r, res, path, as_json):
     from .. import plots
     series = {"time": r.time, **{f"eta_{n}": r.elevation[:, j] for j, n in enumerate(fl.gauges)}}
-    io.write_hdf5(path, case, res, series=series, units={k: ("s" if k == "time" else "m") for k in series},
-                  meta={"dim": 2, "dp": fl.dp, "particles": fl.particles.n})
-    runstate.checkpoint_path(path).unlink(missing_ok=True)
-    echo(f"wrote {path}", as_json)
-    csv = path.with_suffix(".csv")
-    io.write_csv(csv, {f"{k} [{'s' if k == 'time' else 'm'}]": v for k, v in series.items()})
-    echo(f"wrote {csv}", as_json)
     fig = plots.waves_figure(r.time, r.elevation, fl.gauges, res,
                              f"{case.name}: flume, H = {fl.height:g} m, T = {fl.period:g} s, H/dp = {fl.height / fl.dp:.3g}")
-    png = path.with_suffix(".png")
-    io.save_figure(fig, png)
-    plots.close(fig)
-    echo(f"wrote {png}", as_json)
+    runstate.write_run(path, case, res, series, {k: ("s" if k == "time" else "m") for k in series},
+                       {"dim": 2, "dp": fl.dp, "particles": fl.particles.n}, fig, lambda m: echo(m, as_json))
 
 
 def _report(res, as_json):

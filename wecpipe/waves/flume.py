@@ -11,8 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import sph
-from ..forced_heave.experiment import STATE_FIELDS
+from ..io import runstate
 from . import tank, theory
 
 SAMPLES_PER_PERIOD = 40
@@ -34,7 +33,7 @@ def run(fl: tank.Flume, t_end, *, progress=None, resume=None, checkpoint=None, c
     sim = tank.make_simulation(fl)
     times, etas, wall0 = [], [], 0.0
     if resume is not None:
-        sim.restore(*(np.asarray(resume[k], dtype=float) for k in STATE_FIELDS), float(resume["time"]),
+        sim.restore(*(np.asarray(resume[k], dtype=float) for k in runstate.PARTICLE_FIELDS), float(resume["time"]),
                     int(resume["steps"]))
         times, etas = list(resume["gauge_time"]), [np.asarray(e) for e in resume["elevation"]]
         wall0 = float(resume["wall_time"])
@@ -45,23 +44,11 @@ def run(fl: tank.Flume, t_end, *, progress=None, resume=None, checkpoint=None, c
         etas.append(tank.elevations(s, fl))
 
     def state(s):
-        arr = s.arrays()
-        order = np.argsort(arr["id"])
-        return {**{k: np.asarray(arr[k])[order] for k in STATE_FIELDS}, "time": s.time, "steps": s.steps,
-                "wall_time": wall0 + _time.perf_counter() - t0, "gauge_time": np.asarray(times),
-                "elevation": np.asarray(etas).reshape(len(times), len(fl.gauges))}
-    last = [t0]
-
-    def monitor(s, rate, eta):
-        if progress:
-            progress(s, rate, eta)
-        if checkpoint is not None and _time.perf_counter() - last[0] >= checkpoint_every:
-            checkpoint(state(s))
-            last[0] = _time.perf_counter()
-    stats = sph.run(sim, t_end, every=fl.period / SAMPLES_PER_PERIOD, callback=gauge, progress=monitor,
-                    report_every=min(1.0, checkpoint_every))
-    if stats.interrupted and checkpoint is not None:
-        checkpoint(state(sim))
+        return {**runstate.particle_state(s), "wall_time": wall0 + _time.perf_counter() - t0,
+                "gauge_time": np.asarray(times), "elevation": np.asarray(etas).reshape(len(times), len(fl.gauges))}
+    stats = runstate.run_saving(sim, t_end, state, progress=progress, checkpoint=checkpoint,
+                                checkpoint_every=checkpoint_every, every=fl.period / SAMPLES_PER_PERIOD,
+                                callback=gauge)
     return FlumeRun(np.asarray(times), np.asarray(etas).reshape(len(times), len(fl.gauges)),
                     wall0 + _time.perf_counter() - t0, sim.steps, stats.interrupted)
 
