@@ -28,6 +28,9 @@ static py::array_t<double> to_numpy(std::vector<double>&& v) {
 PYBIND11_MODULE(_core, m) {
     m.doc() = "wecpipe C++ core";
 
+    m.def("openmp_threads", []() { return omp_get_max_threads(); },
+          "threads an SPH pass uses (OMP_NUM_THREADS, else the cores)");
+
     py::class_<wec::PtoParams>(m, "PtoParams")
         .def(py::init<>())
         .def_readwrite("damping", &wec::PtoParams::damping)

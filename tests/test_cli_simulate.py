@@ -188,3 +188,18 @@ def test_bad_gauges_are_refused_before_the_run(tmp_path, gauges, what):
     with pytest.raises(Exception) as exc:
         parse_sph_case(text, "g.toml")
     assert what in str(exc.value) and type(exc.value).__name__ in ("CaseError", "InputError")
+
+
+def test_meta_records_the_threads_used_not_the_cpu_count(tmp_path):
+    # /meta threads is what the core runs with (OMP_NUM_THREADS here), cpus the machine's count
+    import os
+    import subprocess
+    import sys
+    path = tmp_path / "m.h5"
+    code = ("from wecpipe.cases import parse_case; from wecpipe import io; "
+            "c = parse_case('[body]\\nshape = \"sphere\"\\ndiameter = 1.0\\n', 'm.toml'); "
+            f"io.write_hdf5({str(path)!r}, c, {{'x': 1.0}})")
+    subprocess.run([sys.executable, "-c", code], check=True, env={**os.environ, "OMP_NUM_THREADS": "1"})
+    with h5py.File(path) as f:
+        assert int(f["meta"].attrs["threads"]) == 1
+        assert int(f["meta"].attrs["cpus"]) == (os.cpu_count() or 1)

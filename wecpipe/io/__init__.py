@@ -6,7 +6,7 @@ when complete, so an interrupted run never leaves a half-written result.
 
 HDF5 layout (README.md, "Results on disk"): ``/case`` (TOML text, hash as
 attribute), ``/meta`` (attributes: code version, start/end time, wall time,
-threads), ``/series/<name>`` datasets with ``units`` attributes, ``/result``
+threads used, cpus), ``/series/<name>`` datasets with ``units`` attributes, ``/result``
 for curves and coefficients. A file without ``/result`` is an unfinished run.
 """
 from __future__ import annotations
@@ -46,6 +46,12 @@ def _version():
     return __version__
 
 
+def _threads():
+    """The OpenMP threads the C++ core runs with (not the machine's CPU count)."""
+    from .. import _core
+    return int(_core.openmp_threads())
+
+
 def write_hdf5(path, case, result: dict, series: dict | None = None, meta: dict | None = None, units=None):
     """Write one run: case text, meta, optional series and the result group.
 
@@ -63,7 +69,8 @@ def write_hdf5(path, case, result: dict, series: dict | None = None, meta: dict 
             m = f.create_group("meta")
             m.attrs["code_version"] = _version()
             m.attrs["written"] = time.strftime("%Y-%m-%dT%H:%M:%S%z")
-            m.attrs["threads"] = os.cpu_count() or 1
+            m.attrs["threads"] = _threads()
+            m.attrs["cpus"] = os.cpu_count() or 1
             for k, v in (meta or {}).items():
                 m.attrs[k] = v
             if series:

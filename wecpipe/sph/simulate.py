@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import sph
+from .. import _core, sph
 from ..io import particles as particles_io
 from ..cases import CaseError, _Section
 from ..errors import check_name
@@ -261,7 +261,8 @@ def run_case(case: SphCase, out: Path, *, progress=None, vtk=True, resume=False)
         d.attrs["hash"] = case.hash
         m = f.create_group("meta")
         m.attrs.update({"code_version": __version__, "start": time.strftime("%Y-%m-%dT%H:%M:%S"),
-                        "threads": os.cpu_count() or 1, "particles": ps.n, "fluid_particles": ps.count(0),
+                        "threads": int(_core.openmp_threads()), "cpus": os.cpu_count() or 1,
+                        "particles": ps.n, "fluid_particles": ps.count(0),
                         "dim": st.dim, "dp": st.dp, "h": st.h, "c0": st.c0})
         snaps = f.create_group("snapshots")
         k_snap = [0]
