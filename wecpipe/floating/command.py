@@ -7,7 +7,6 @@ every --checkpoint-every seconds and on Ctrl-C) and the same command continues f
 """
 from __future__ import annotations
 
-import hashlib
 import json
 import math
 
@@ -30,21 +29,7 @@ def run_key(case, ds: decay.DecaySetup, t_end):
     fields = {"v": KEY_VERSION, "case": case.hash, "dim": ds.fs.dim_label, "dp": ds.fs.dp, "offset": ds.offset,
               "mass": ds.mass, "hold": ds.hold, "t_end": t_end, "pto": [ds.pto.damping, ds.pto.friction,
                                                                         ds.pto.stiffness]}
-    return hashlib.sha256(json.dumps(fields, sort_keys=True).encode()).hexdigest()[:16]
-
-
-def _cached(path, key):
-    import h5py
-    if not path.exists():
-        return None
-    try:
-        with h5py.File(path, "r") as f:
-            if "result" not in f or f["result"].attrs.get("run_key") != key:
-                return None
-            return ({k: f["series"][k][:] for k in fbody.SERIES}, float(f["result"].attrs["wall_time_s"]),
-                    int(f["result"].attrs["steps"]))
-    except (OSError, KeyError):
-        return None
+    return runstate.run_key(fields)
 
 
 def bem_period(case, ds, coeffs):
@@ -95,7 +80,7 @@ def command(case_path, *, dim, offset, d_over_dp, dp, n_periods, b_pto, coulomb,
          f"{fs.counts['total']} particles, {pto.label}; {t_end:.3g} s simulated "
          f"(held {ds.hold:.3g} s, then {n_periods} periods of about {ds.period_estimate:.3g} s)", as_json)
     path = out / f"{case.name}_decay_{tag}.h5" if out else None
-    got = _cached(path, key) if path is not None else None
+    got = runstate.finished(path, key, fbody.SERIES)
     if got is not None:
         echo(f"  finished run found in {path}, not repeated", as_json)
         series, wall, steps = got

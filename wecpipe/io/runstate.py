@@ -151,3 +151,27 @@ def write_run(path, case, result, series, units, meta, figure, say):
     save_figure(figure, png)
     plots.close(figure)
     say(f"wrote {png}")
+
+
+def run_key(fields):
+    """A run's key: a short hash of every input that changes its result (fields, a JSON-able
+    dict that carries its own version number)."""
+    import hashlib
+    import json
+    return hashlib.sha256(json.dumps(fields, sort_keys=True).encode()).hexdigest()[:16]
+
+
+def finished(path, key, names):
+    """The series `names`, wall time and steps of the finished run stored at `path` under `key`
+    (written by write_run), or None: no file, no /result, another key, or unreadable."""
+    import h5py
+    if path is None or not path.exists():
+        return None
+    try:
+        with h5py.File(path, "r") as f:
+            if "result" not in f or f["result"].attrs.get("run_key") != key:
+                return None
+            return ({k: f["series"][k][:] for k in names}, float(f["result"].attrs["wall_time_s"]),
+                    int(f["result"].attrs["steps"]))
+    except (OSError, KeyError):
+        return None

@@ -8,7 +8,6 @@ the same command continues from there.
 """
 from __future__ import annotations
 
-import hashlib
 import json
 import math
 
@@ -29,22 +28,7 @@ CHECKPOINT_EVERY = 600.0
 def run_key(case, fl, t_end):
     fields = {"v": KEY_VERSION, "case": case.hash, "dp": fl.dp, "H": fl.height, "T": fl.period, "t_end": t_end,
               "ramp": fl.ramp_periods}
-    return hashlib.sha256(json.dumps(fields, sort_keys=True).encode()).hexdigest()[:16]
-
-
-def _cached(path, key, names):
-    import h5py
-    if not path.exists():
-        return None
-    try:
-        with h5py.File(path, "r") as f:
-            if "result" not in f or f["result"].attrs.get("run_key") != key:
-                return None
-            eta = np.column_stack([f["series"][f"eta_{n}"][:] for n in names])
-            return (flume.FlumeRun(f["series"]["time"][:], eta, float(f["result"].attrs["wall_time_s"]),
-                                   int(f["result"].attrs["steps"]), False))
-    except (OSError, KeyError):
-        return None
+    return runstate.run_key(fields)
 
 
 def command(case_path, *, height, period, dp, h_over_dp, n_periods, checkpoint_every, out, as_json, quiet):
@@ -63,9 +47,12 @@ def command(case_path, *, height, period, dp, h_over_dp, n_periods, checkpoint_e
          f"(wavelength {fl.wavelength:.3g} m, stroke {fl.stroke:.3g} m), dp = {fl.dp:.3g} m, "
          f"{fl.particles.n} particles, {t_end:.3g} s", as_json)
     path = out / f"{case.name}_waves_{tag}.h5" if out else None
-    r = _cached(path, key, list(fl.gauges)) if path is not None else None
-    if r is not None:
+    got = runstate.finished(path, key, ["time"] + [f"eta_{n}" for n in fl.gauges])
+    if got is not None:
         echo(f"  finished run found in {path}, not repeated", as_json)
+        series, wall, steps = got
+        eta = np.column_stack([series[f"eta_{n}"] for n in fl.gauges])
+        r = flume.FlumeRun(series["time"], eta, wall, steps, False)
     else:
         r = _run(fl, t_end, path, key, checkpoint_every, as_json, quiet)
     res = flume.analyse(fl, r.time, r.elevation)
