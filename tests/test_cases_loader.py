@@ -53,6 +53,8 @@ def test_minimal_case_defaults():
     ('[body]\nshape = "cylinder"\ndiameter = 0.3\ndraft = 0.2\n[bem]\nn_omega = 1.5\n', r"bem.n_omega = 1.5: must be an integer"),
     ('[body]\nshape = "cylinder"\ndiameter = 0.3\ndraft = 0.2\n[forced_heave]\ndim = "4d"\n',
      r'forced_heave.dim = .4d.: must be one of "3", "2", "axi"'),
+    ('[body]\nshape = "cylinder"\ndiameter = 0.3\ndraft = 0.2\n[waves]\nsph_coefh = 0.8\n', r"waves.sph_coefh = 0.8: must be >= 1"),
+    ('[body]\nshape = "cylinder"\ndiameter = 0.3\ndraft = 0.2\n[waves]\nsph_alpha = -0.01\n', r"waves.sph_alpha = -0.01: must be >= 0"),
     ('[body]\nshape = "cylinder"\ndiameter = 0.3\ndraft = 0.2\n[forced_heave]\naxi_axis_alpha = -0.01\n',
      r"forced_heave.axi_axis_alpha = -0.01: must be >= 0"),
     ('[bodyy]\nshape = "cylinder"\n', r"bodyy = .*unknown key"),

@@ -59,13 +59,15 @@ depth = 0.1
 [waves]
 height = 0.02
 period = 0.53
+# the depth is only 10 dp here: the default h = 2 sqrt(2) dp would reach half-way to the floor
+sph_coefh = 1.5
 """
 
 
 @pytest.fixture(scope="module")
 def small_flume_run():
     # depth 0.1 m, T = 0.53 s (wavelength 0.40 m, kd = 1.6), H = 0.02 m at H/dp = 2: 2,300
-    # particles, seven periods, about 20 s on two cores
+    # particles, seven periods, about 35 s on two cores
     from wecpipe.cases import parse_case
     from wecpipe.waves import flume, tank
     case = parse_case(FLUME, "small_flume.toml")
@@ -75,16 +77,18 @@ def small_flume_run():
 
 
 def test_flume_generates_the_target_wave(small_flume_run):
-    # Biesel's stroke gives the target height two depths from the paddle within 10 % (the issue's
-    # bound at a coarse resolution; measured -8.2 %), at the target period within 1 % (measured
-    # 0.4 %); further down the flume the wave loses height (docs/waves.md, about 12 % per
-    # wavelength here), so no gauge may exceed the target by more than 5 %
+    # Biesel's stroke gives the target height two depths from the paddle within 5 % (measured
+    # -0.9 %; the issue asks 10 % at a coarse resolution), at the target period within 1 %
+    # (measured 0.4 %). Down the flume the wave loses about 5 % a wavelength at this depth
+    # resolution (10 dp): the reflection gauges, 0.4-0.5 m out, within 8 % (measured -2 to -5 %).
+    # With the forced-heave numerics (coefh 1, alpha 0.01) they were -12 to -15 %.
     fl, r, res = small_flume_run
-    near = res["gauges"]["near"]
-    assert near["height"] == pytest.approx(fl.height, rel=0.10)
+    g = res["gauges"]
+    assert g["near"]["height"] == pytest.approx(fl.height, rel=0.05)
+    for name in ("mf1", "mf2", "mf3"):
+        assert g[name]["height"] == pytest.approx(fl.height, rel=0.08), name
     for name in ("near", "mf1", "mf2"):
-        assert res["gauges"][name]["period"] == pytest.approx(fl.period, rel=0.01), name
-    assert all(g["height"] is None or g["height"] < 1.05 * fl.height for g in res["gauges"].values())
+        assert g[name]["period"] == pytest.approx(fl.period, rel=0.01), name
     # the beach takes the wave: what comes back is a small part of what goes out
     assert res["reflection"] is not None and res["reflection"]["coefficient"] < 0.2
     assert np.all(np.isfinite(r.elevation))
@@ -100,3 +104,52 @@ def test_waves_command_rejects_bad_input(tmp_path):
         r = CliRunner().invoke(cli, ["waves", str(path), *args, "--out", str(tmp_path / "o")])
         assert r.exit_code == 2 and field in r.stderr and "Traceback" not in r.output, (args, r.output)
     assert not (tmp_path / "o").exists()
+
+
+def _standing_wave(coefh, alpha, n_depth=10, periods=5):
+    # the first mode of a closed 2D tank one wavelength long (depth 0.1 m, lambda 0.4 m, kd 1.6),
+    # started from still level with linear theory's velocity field at that instant; returns the
+    # projection A(t) of the surface on cos(kx) [m], the time [s], the amplitude and period
+    from wecpipe import sph
+    d, lam, a, g = 0.1, 0.4, 0.005, 9.81
+    k = 2 * math.pi / lam
+    w = math.sqrt(g * k * math.tanh(k * d))
+    dp = d / n_depth
+    layers, top = sph.wall_layers(dp, 2, coefh), 0.05
+    water = sph.lattice((0, 0, -d), (lam, 0, 0), dp, 2)
+    walls = sph.box_walls((0, 0, -d), (lam, 0, top), dp, 2, layers)
+    st = sph.SolverSettings(dim=2, dp=dp, c0=15 * math.sqrt(g * d), coefh=coefh, alpha=alpha, boundary="mdbc",
+                            lo=(0, 0, -d), hi=(lam, 0, top))
+    ps = sph.assemble([(water, sph.FLUID, -1), (walls, sph.WALL, -1, sph.box_wall_ghosts(walls, (0, 0, -d), (lam, 0, top), 2))],
+                      dp, 2, 1000.0, g, st.eos_b, 0.0)
+    x, z, f = ps.pos[:, 0], ps.pos[:, 2], ps.kind == sph.FLUID
+    ps.vel[f, 0] = -a * w * np.cosh(k * (z[f] + d)) / np.sinh(k * d) * np.sin(k * x[f])
+    ps.vel[f, 2] = a * w * np.sinh(k * (z[f] + d)) / np.sinh(k * d) * np.cos(k * x[f])
+    sim = sph.make_simulation(st, ps)
+    xg = np.linspace(dp, lam - dp, 41)
+    t, amp = [], []
+
+    def sample(s):
+        t.append(s.time)
+        eta = np.asarray(s.surface_elevation(xg, 0 * xg, -d + 0.25 * dp, top - dp))
+        amp.append(2 * np.trapezoid(eta * np.cos(k * xg), xg) / lam)
+    sph.run(sim, periods * 2 * math.pi / w, every=2 * math.pi / w / 40, callback=sample)
+    return np.asarray(t), np.asarray(amp), a, 2 * math.pi / w
+
+
+def test_standing_wave_keeps_its_height_and_period_at_the_tank_numerics():
+    # Linear theory: an inviscid standing wave neither decays nor leaves its period
+    # omega^2 = g k tanh(kd). At the wave tank's default numerics (coefh 2, alpha 0) and 10
+    # particles over the depth, the amplitude in the fifth period is 1.00 of the start
+    # (measured); at the forced-heave numerics (coefh 1.0, alpha 0.01) it is 0.66, the damping
+    # that cost the flume 10-20 % of its wave height a wavelength (docs/waves.md, "Numerics").
+    # Bounds 0.85 to 1.1 (the first period overshoots by up to 16 %, the start-up transient of the
+    # surface reading; later periods stay within 6 %). Period from the zero crossings of A(t).
+    from wecpipe.cases import parse_case
+    w = parse_case(FLUME.replace("sph_coefh = 1.5", ""), "f.toml").waves
+    t, amp, a, period = _standing_wave(w.sph_coefh, w.sph_alpha)
+    last = np.max(np.abs(amp[t >= 4 * period]))
+    assert 0.85 * a < last < 1.1 * a
+    down = np.where((amp[:-1] > 0) & (amp[1:] <= 0))[0]
+    tz = t[down] - amp[down] * (t[down + 1] - t[down]) / (amp[down + 1] - amp[down])
+    assert np.mean(np.diff(tz)) == pytest.approx(period, rel=0.02)

@@ -92,12 +92,16 @@ class Bem:
 
 @dataclass(frozen=True)
 class Waves:
-    """Regular waves: height [m], period [s]; RAO period range [s]."""
+    """Regular waves: height [m], period [s]; RAO period range [s]; the SPH wave tank's
+    numerics: sph_coefh (h = sph_coefh sqrt(2) dp) and sph_alpha (artificial viscosity), chosen
+    for low wave damping along the tank (docs/waves.md, "Numerics")."""
     height: float
     period: float
     rao_period_start: float
     rao_period_stop: float
     rao_n: int
+    sph_coefh: float = 2.0
+    sph_alpha: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -117,7 +121,8 @@ _ADDED_FIELDS = {("forced_heave", "wall_force"): "pair", ("forced_heave", "body_
                  # the near-axis viscosity floor changes no run whose alpha is at least it (every
                  # viscous run at the default); forced_heave.store.run_key marks the runs it does change
                  ("forced_heave", "axi_axis_alpha"): 0.01,
-                 ("forced_heave", "dissipation_coefsound"): 0.0}   # see Case.hash
+                 ("forced_heave", "dissipation_coefsound"): 0.0,
+                 ("waves", "sph_coefh"): 2.0, ("waves", "sph_alpha"): 0.0}   # see Case.hash
 
 
 @dataclass(frozen=True)
@@ -391,8 +396,11 @@ def parse_case(text: str, fname: str = "<case>") -> Case:
     if re_ <= rs:
         raise s._err("rao_period_stop", re_, f"must be > waves.rao_period_start = {rs:g} [s]")
     rn = s.integer("rao_n", 60, ge=2, le=100000)
+    # h/dp from 1.41 to 3.5 (docs/waves.md, "Numerics": at 1.0 a wave decays 10-20 % a wavelength)
+    wave_coefh = s.number("sph_coefh", 2.0, ge=1.0, le=2.5)
+    wave_alpha = s.number("sph_alpha", 0.0, ge=0, le=1)
     s.finish()
-    waves = Waves(height, period, rs, re_, rn)
+    waves = Waves(height, period, rs, re_, rn, wave_coefh, wave_alpha)
 
     # [pto]
     s = _Section(fname, "pto", raw.get("pto"))

@@ -21,13 +21,14 @@ from ..errors import InputError
 from ..forced_heave.output import echo
 from . import flume, tank
 
-KEY_VERSION = 1
+KEY_VERSION = 2   # 2: the tank's own smoothing length and artificial viscosity
 CHECKPOINT_EVERY = 600.0
 
 
 def run_key(case, fl, t_end):
     fields = {"v": KEY_VERSION, "case": case.hash, "dp": fl.dp, "H": fl.height, "T": fl.period, "t_end": t_end,
-              "ramp": fl.ramp_periods}
+              "ramp": fl.ramp_periods,
+              "coefh": fl.settings.coefh, "alpha": fl.settings.alpha}
     return runstate.run_key(fields)
 
 

@@ -61,10 +61,14 @@ def gauge_positions(x_body, wavelength, depth):
             "body": x_body}
 
 
-def setup(case: Case, *, height=None, period=None, dp=None, h_over_dp=None, periods=10.0, ramp_periods=2.0) -> Flume:
+def setup(case: Case, *, height=None, period=None, dp=None, h_over_dp=None, periods=10.0, ramp_periods=2.0,
+          coefh=None, alpha=None) -> Flume:
     """The empty flume of `case` for a regular wave of height H and period T (default: the
-    case's [waves]); dp from --dp or H/dp (default 8)."""
+    case's [waves]); dp from --dp or H/dp (default 8); smoothing and artificial viscosity from
+    coefh and alpha (default: the case's waves.sph_coefh and waves.sph_alpha)."""
     w, fh, g = case.waves, case.forced_heave, case.water.gravity
+    coefh = w.sph_coefh if coefh is None else float(coefh)
+    alpha = w.sph_alpha if alpha is None else float(alpha)
     H = w.height if height is None else float(height)
     T = w.period if period is None else float(period)
     for name, v in (("height", H), ("period", T)):
@@ -95,7 +99,6 @@ def setup(case: Case, *, height=None, period=None, dp=None, h_over_dp=None, peri
                         f"{depth:.3g} m, dp = {dp:.3g} m): more than {MAX_PARTICLES:.0e}; coarsen dp")
     t_end = float(periods) * T
     stroke, k, t, xp, vp = theory.piston_motion(H, T, depth, g, t_end + T, ramp_periods)
-    coefh = 1.0
     layers = sph.wall_layers(dp, 2, coefh)
     back = math.ceil((0.5 * stroke + layers * dp) / dp + 1) * dp   # the floor reaches behind the paddle
     top = 0.5 * H + max(4 * dp, 0.3 * depth)
@@ -107,7 +110,7 @@ def setup(case: Case, *, height=None, period=None, dp=None, h_over_dp=None, peri
     paddle_ghost[:, 0] = -2 * paddle[:, 0]   # mirrored through the paddle's face x = 0
     c0 = fh.coefsound * math.sqrt(g * depth)
     st = sph.SolverSettings(dim=2, dp=dp, c0=c0, coefh=coefh, rho0=case.water.density, gravity=g,
-                            alpha=fh.alpha, boundary=fh.boundary, lo=(-back, 0.0, -depth), hi=(length, 0.0, top),
+                            alpha=alpha, boundary=fh.boundary, lo=(-back, 0.0, -depth), hi=(length, 0.0, top),
                             damping=((beach0, length),), damping_rate=3.0 * omega)
     ps = sph.assemble([(water, sph.FLUID, -1), (walls, sph.WALL, -1, wall_ghost),
                        (paddle, sph.MOVING, 0, paddle_ghost)], dp, 2, case.water.density, g, st.eos_b, 0.0)
