@@ -4,8 +4,9 @@ coefficient [WV-4], at the H/dp given. Runs are stored in results/bench_flume.
 
     python benchmarks/flume_cylinder2.py [H/dp ...]      (default 5)
 
-Cost at about 1.9e6 particle-steps/s on two cores: H/dp = 5 is 11k particles and 79k steps
-over 12 periods (8 min); H/dp = 8 about 28k particles and 127k steps (about 30 min).
+Cost with the tank's default numerics (h = 2 sqrt(2) dp, about 100 neighbours; 5.9e5
+particle-steps/s on two cores): H/dp = 5 is 12.6k particles and 40k steps over 12 periods
+(14 min alone); H/dp = 8 about 32k particles and 64k steps (about an hour).
 """
 import sys
 

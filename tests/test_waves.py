@@ -153,3 +153,57 @@ def test_standing_wave_keeps_its_height_and_period_at_the_tank_numerics():
     down = np.where((amp[:-1] > 0) & (amp[1:] <= 0))[0]
     tz = t[down] - amp[down] * (t[down + 1] - t[down]) / (amp[down + 1] - amp[down])
     assert np.mean(np.diff(tz)) == pytest.approx(period, rel=0.02)
+
+
+BODY_FLUME = """
+name = "flume_body"
+[body]
+shape = "cylinder"
+diameter = 0.06
+draft = 0.06
+[water]
+depth = 0.15
+[waves]
+height = 0.02
+period = 0.45
+sph_coefh = 1.5
+[forced_heave]
+coefsound = 10
+"""
+
+
+def test_coulomb_pto_above_the_wave_force_holds_the_body_in_waves():
+    # A 2D box section 6 dp wide and deep in a wave of H = 0.02 m, T = 0.45 s (kd = 3.0) at
+    # H/dp = 2, eight periods (the wave is at the body from about the fifth); about 35 s. The
+    # wave's Froude-Krylov force on the section is about rho g a B exp(-k draft) = 1.0 N/m and
+    # the start-up imbalance of the lattice about 1 N/m: a Coulomb friction of 20 N/m holds the
+    # body, its heave below 1 % of the wave amplitude (the issue's bound), while the wave passes
+    # the gauge in front of it at more than half the target height.
+    from wecpipe.cases import parse_case
+    from wecpipe.floating import body as fbody
+    from wecpipe.waves import flume, tank
+    case = parse_case(BODY_FLUME, "flume_body.toml")
+    fl = tank.setup(case, h_over_dp=2, periods=8, body=True)
+    m = case.water.density * case.body.diameter * case.body.draft
+    r = flume.run(fl, 8 * fl.period, floating=flume.FloatingSpec(m, fbody.PtoSpec(friction=20.0)))
+    s = r.body
+    assert np.max(np.abs(s["heave"])) < 0.01 * 0.5 * fl.height
+    assert np.all(s["velocity"] == 0.0)
+    j = list(fl.gauges).index("mf3")
+    late = r.time > flume.arrival(fl, fl.gauges["mf3"])
+    assert 0.5 * np.ptp(r.elevation[late, j]) > 0.25 * fl.height
+    books = fbody.energy_books(s, m, case.water.gravity)
+    assert abs(books["fluid_work"]) < 1e-12 and books["absorbed"] == 0.0
+
+
+def test_waves_command_body_options(tmp_path):
+    from click.testing import CliRunner
+    from wecpipe.cli import cli
+    path = tmp_path / "f.toml"
+    path.write_text(BODY_FLUME)
+    for args, field in ((["--b-pto", "5"], "--b-pto = 5.0: only with --body"),
+                        (["--body", "--coulomb", "-1"], "--coulomb = -1.0: must be a finite number >= 0"),
+                        (["--body", "--mass", "0"], "--mass = 0.0: must be a finite number > 0")):
+        r = CliRunner().invoke(cli, ["waves", str(path), *args, "--out", str(tmp_path / "o")])
+        assert r.exit_code == 2 and field in r.stderr and "Traceback" not in r.output, (args, r.output)
+    assert not (tmp_path / "o").exists()

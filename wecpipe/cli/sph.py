@@ -151,9 +151,15 @@ def decay(case, dim, offset, dp, d_over_dp, n_periods, b_pto, coulomb, spring, m
 @click.option("--periods", "n_periods", type=int, default=12, show_default=True, help="Wave periods simulated.")
 @click.option("--checkpoint-every", type=float, default=None, metavar="SECONDS",
               help="Wall time between checkpoints of the run, with --out (default 600).")
+@click.option("--body", is_flag=True, help="Also run the flume with the case's body floating in heave (its 2D section).")
+@click.option("--b-pto", type=float, default=0.0, show_default=True, help="With --body: linear PTO damping [N s/m per m].")
+@click.option("--coulomb", type=float, default=0.0, show_default=True, help="With --body: Coulomb PTO friction [N per m].")
+@click.option("--spring", type=float, default=0.0, show_default=True, help="With --body: PTO spring [N/m per m].")
+@click.option("--mass", type=float, default=None, help="With --body: mass [kg per m] (default: the displaced mass of the section).")
 @click.option("-q", "--quiet", is_flag=True, help="No progress line.")
 @output_options
-def waves(case, height, period, dp, h_over_dp, n_periods, checkpoint_every, quiet, out, as_json, verbose):
+def waves(case, height, period, dp, h_over_dp, n_periods, checkpoint_every, body, b_pto, coulomb, spring, mass, quiet,
+          out, as_json, verbose):
     """SPH wave flume (2D, docs/waves.md): a piston wave maker [WV-1], a beach; wave height and
     period at the gauges against the target, and the reflection coefficient [WV-4].
 
@@ -161,4 +167,5 @@ def waves(case, height, period, dp, h_over_dp, n_periods, checkpoint_every, quie
     """
     from ..waves import command
     command.command(case, height=height, period=period, dp=dp, h_over_dp=h_over_dp, n_periods=n_periods,
-                    checkpoint_every=checkpoint_every, out=out, as_json=as_json, quiet=quiet)
+                    checkpoint_every=checkpoint_every, out=out, as_json=as_json, quiet=quiet, body=body, b_pto=b_pto,
+                    coulomb=coulomb, spring=spring, mass=mass)

@@ -154,6 +154,19 @@ def _surface_distance_and_ghost(pts, shape, dim, r, draft, top, shell):
     return d, ghost
 
 
+def body_shell(solid, blo, bhi, shape, dim, r, draft, top, dp, shell, refine):
+    """The body's particles, the shell of thickness `shell` inside its surface, and their mDBC
+    ghost offsets; the body about the z axis in [blo, bhi], `solid` its points on the fluid's
+    lattice (refine 1) or on a lattice of spacing dp / refine filling the true shape."""
+    fine = solid
+    if refine > 1:
+        fine = sph.lattice(blo, bhi, dp / refine, dim)
+        fine = fine[_inside_body(fine, shape, dim, r, draft, top)]
+    dist, ghost = _surface_distance_and_ghost(fine, shape, dim, r, draft, top, shell)
+    keep = dist < shell
+    return fine[keep], ghost[keep]
+
+
 def setup(case: Case, *, dp=None, d_over_dp=None, dim=3, quarter=True, amplitude=None, period=None,
           alpha=None, boundary=None, coefh=None, body_refine=None, remesh=None, offset=0.0,
           clear_faces=None) -> ForcedHeaveSetup:
@@ -260,12 +273,7 @@ def setup(case: Case, *, dp=None, d_over_dp=None, dim=3, quarter=True, amplitude
     # up to 4 g of start-up push on the first fluid row at dp/2, measured; a flat face midway
     # between lattice lines has none): the first steps of the ramp push it out. Fluid points
     # on a flat face are left out (_clear_of_flat_faces).
-    fine = sph.lattice(blo, bhi, dp / refine, dim) if refine > 1 else solid
-    if refine > 1:
-        fine = fine[_inside_body(fine, b.shape, dim, r, draft, top_body)]
-    dist, ghost = _surface_distance_and_ghost(fine, b.shape, dim, r, draft, top_body, shell)
-    keep = dist < shell
-    body_pts, body_ghost = fine[keep], ghost[keep]
+    body_pts, body_ghost = body_shell(solid, blo, bhi, b.shape, dim, r, draft, top_body, dp, shell, refine)
     body_pts = body_pts + np.array([0.0, 0.0, offset])
     lifted = water - np.array([0.0, 0.0, offset])   # the water lattice seen from the raised body
     wet = ~_inside_body(lifted, b.shape, dim, r, draft, top_body)

@@ -136,16 +136,17 @@ def run_saving(sim, t_end, state, *, progress=None, checkpoint=None, checkpoint_
     return stats
 
 
-def write_run(path, case, result, series, units, meta, figure, say):
-    """A finished run's files: PATH (.h5: the case, series with units, /result), the CSV and the
-    PNG of `figure` beside it, each written atomically; the run's checkpoint goes."""
+def write_run(path, case, result, series, units, meta, figure, say, csv_names=None):
+    """A finished run's files: PATH (.h5: the case, series with units, /result), the CSV (of the
+    series csv_names, equal in length; default all) and the PNG of `figure` beside it, each
+    written atomically; the run's checkpoint goes."""
     from . import save_figure, write_csv, write_hdf5
     from .. import plots
     write_hdf5(path, case, result, series=series, units=units, meta=meta)
     checkpoint_path(path).unlink(missing_ok=True)
     say(f"wrote {path}")
     csv = path.with_suffix(".csv")
-    write_csv(csv, {f"{k} [{units[k]}]": v for k, v in series.items()})
+    write_csv(csv, {f"{k} [{units[k]}]": series[k] for k in (csv_names or series)})
     say(f"wrote {csv}")
     png = path.with_suffix(".png")
     save_figure(figure, png)

@@ -19,20 +19,24 @@ from ..io import runstate
 from ..cases import load_case
 from ..errors import InputError
 from ..forced_heave.output import echo
-from . import flume, tank
+from ..floating import body as fbody
+from . import flume, response, tank
 
-KEY_VERSION = 2   # 2: the tank's own smoothing length and artificial viscosity
+KEY_VERSION = 3   # 2: the tank's own smoothing length and artificial viscosity; 3: x_body on the lattice
 CHECKPOINT_EVERY = 600.0
 
 
-def run_key(case, fl, t_end):
+def run_key(case, fl, t_end, floating=None):
     fields = {"v": KEY_VERSION, "case": case.hash, "dp": fl.dp, "H": fl.height, "T": fl.period, "t_end": t_end,
-              "ramp": fl.ramp_periods,
-              "coefh": fl.settings.coefh, "alpha": fl.settings.alpha}
+              "ramp": fl.ramp_periods, "coefh": fl.settings.coefh, "alpha": fl.settings.alpha}
+    if floating is not None:
+        fields["body"] = {"mass": floating.mass, "damping": floating.pto.damping, "friction": floating.pto.friction,
+                          "stiffness": floating.pto.stiffness}
     return runstate.run_key(fields)
 
 
-def command(case_path, *, height, period, dp, h_over_dp, n_periods, checkpoint_every, out, as_json, quiet):
+def command(case_path, *, height, period, dp, h_over_dp, n_periods, checkpoint_every, out, as_json, quiet,
+            body=False, b_pto=0.0, coulomb=0.0, spring=0.0, mass=None):
     case = load_case(case_path)
     if dp is not None and h_over_dp is not None:
         raise InputError("--dp and --h-over-dp: give one of them, not both")
@@ -40,38 +44,96 @@ def command(case_path, *, height, period, dp, h_over_dp, n_periods, checkpoint_e
         raise InputError(f"--periods = {n_periods}: must be an integer from 4 to 200")
     if checkpoint_every is not None and not (math.isfinite(checkpoint_every) and checkpoint_every >= 1.0):
         raise InputError(f"--checkpoint-every = {checkpoint_every!r}: must be a number of seconds >= 1")
-    fl = tank.setup(case, height=height, period=period, dp=dp, h_over_dp=h_over_dp, periods=n_periods)
+    floating = _floating(case, body, b_pto, coulomb, spring, mass)
+    kw = dict(height=height, period=period, dp=dp, h_over_dp=h_over_dp, periods=n_periods)
+    fl = tank.setup(case, **kw)
+    fl_body = tank.setup(case, **kw, body=True) if floating is not None else None
     t_end = n_periods * fl.period
-    key = run_key(case, fl, t_end)
     tag = f"H{fl.height:g}_T{fl.period:g}_hodp{fl.height / fl.dp:.3g}"
     echo(f"{case.name}: flume {fl.length:.3g} m x {fl.depth:.3g} m, H = {fl.height:g} m, T = {fl.period:g} s "
          f"(wavelength {fl.wavelength:.3g} m, stroke {fl.stroke:.3g} m), dp = {fl.dp:.3g} m, "
          f"{fl.particles.n} particles, {t_end:.3g} s", as_json)
     path = out / f"{case.name}_waves_{tag}.h5" if out else None
-    got = runstate.finished(path, key, ["time"] + [f"eta_{n}" for n in fl.gauges])
-    if got is not None:
-        echo(f"  finished run found in {path}, not repeated", as_json)
-        series, wall, steps = got
-        eta = np.column_stack([series[f"eta_{n}"] for n in fl.gauges])
-        r = flume.FlumeRun(series["time"], eta, wall, steps, False)
-    else:
-        r = _run(fl, t_end, path, key, checkpoint_every, as_json, quiet)
+    r, key = _flume(case, fl, t_end, path, None, checkpoint_every, as_json, quiet)
     res = flume.analyse(fl, r.time, r.elevation)
     res.update(case=case.name, run_key=key, height_target=fl.height, period_target=fl.period, dp=fl.dp,
                depth=fl.depth, wavelength=fl.wavelength, stroke=fl.stroke, length=fl.length,
-               particles=fl.particles.n, steps=r.steps, wall_time_s=r.wall_time)
+               particles=fl.particles.n, steps=r.steps, wall_time_s=r.wall_time,
+               coefh=fl.settings.coefh, alpha=fl.settings.alpha)
     if out is not None:
         _write(case, fl, r, res, path, as_json)
+    if fl_body is not None:
+        res["body"] = _body_run(case, fl_body, floating, t_end, res, out, tag, checkpoint_every, as_json, quiet)
     _report(res, as_json)
     return res
 
 
-def _run(fl, t_end, path, key, checkpoint_every, as_json, quiet):
+def _floating(case, body, b_pto, coulomb, spring, mass):
+    """The floating body's spec (per metre of the 2D section), or None without --body."""
+    if not body:
+        for name, v in (("--b-pto", b_pto), ("--coulomb", coulomb), ("--spring", spring), ("--mass", mass)):
+            if v not in (None, 0.0):
+                raise InputError(f"{name} = {v!r}: only with --body (the flume is empty without it)")
+        return None
+    for name, v in (("--b-pto", b_pto), ("--coulomb", coulomb), ("--spring", spring)):
+        if not (math.isfinite(v) and v >= 0):
+            raise InputError(f"{name} = {v!r}: must be a finite number >= 0 (per metre of the 2D section)")
+    b = case.body
+    section = b.diameter * b.draft if b.shape == "cylinder" else 0.5 * math.pi * b.radius ** 2
+    m = b.mass / b.volume * section if mass is None else mass
+    if not (math.isfinite(m) and m > 0):
+        raise InputError(f"--mass = {m!r}: must be a finite number > 0 [kg per metre of the section]")
+    return flume.FloatingSpec(float(m), fbody.PtoSpec(damping=b_pto, friction=coulomb, stiffness=spring))
+
+
+def _body_run(case, fl, floating, t_end, empty, out, tag, checkpoint_every, as_json, quiet):
+    """The flume with the floating body: its response normalised by the empty tank's height at
+    the body's position."""
+    pto = floating.pto
+    ptag = f"B{pto.damping:g}_F{pto.friction:g}_K{pto.stiffness:g}_m{floating.mass:.4g}"
+    echo(f"  with the body at x = {fl.x_body:.3g} m ({floating.mass:.4g} kg/m, {pto.label} per metre), "
+         f"{fl.particles.n} particles", as_json)
+    path = out / f"{case.name}_waves_body_{tag}_{ptag}.h5" if out else None
+    r, key = _flume(case, fl, t_end, path, floating, checkpoint_every, as_json, quiet)
+    h_body = empty["gauges"]["body"]["height"]
+    res = response.analyse(fl, r, height_at_body=h_body)
+    res.update(run_key=key, x=fl.x_body, mass=floating.mass, b_pto=pto.damping, coulomb=pto.friction,
+               spring=pto.stiffness, particles=fl.particles.n, steps=r.steps, wall_time_s=r.wall_time,
+               gauges=flume.analyse(fl, r.time, r.elevation)["gauges"])
+    if path is not None:
+        series = {"time": r.time, **{f"eta_{n}": r.elevation[:, j] for j, n in enumerate(fl.gauges)}}
+        body_series = {f"body_{k}": v for k, v in r.body.items()}
+        units = {**{k: ("s" if k == "time" else "m") for k in series},
+                 **{f"body_{k}": u for k, u in fbody.UNITS.items()}}
+        from .. import plots
+        fig = plots.decay_figure(r.body, {}, f"{case.name}: body in the flume, H = {fl.height:g} m, T = {fl.period:g} s, "
+                                             f"{pto.label} per metre")
+        runstate.write_run(path, case, res, {**series, **body_series}, units,
+                           {"dim": 2, "dp": fl.dp, "particles": fl.particles.n}, fig, lambda m: echo(m, as_json),
+                           csv_names=list(body_series))
+    return res
+
+
+def _flume(case, fl, t_end, path, floating, checkpoint_every, as_json, quiet):
+    """The flume run of this key: read back when finished, else run (resuming a checkpoint)."""
+    key = run_key(case, fl, t_end, floating)
+    names = ["time"] + [f"eta_{n}" for n in fl.gauges]
+    if floating is not None:
+        names += [f"body_{k}" for k in fbody.SERIES]
+    got = runstate.finished(path, key, names)
+    if got is not None:
+        echo(f"  finished run found in {path}, not repeated", as_json)
+        series, wall, steps = got
+        eta = np.column_stack([series[f"eta_{n}"] for n in fl.gauges])
+        body = {k: series[f"body_{k}"] for k in fbody.SERIES} if floating is not None else None
+        return flume.FlumeRun(series["time"], eta, wall, steps, False, body), key
+
     def run(**kw):
-        return flume.run(fl, t_end, **kw)
-    return runstate.checkpointed(run, path=path, key=key, n=fl.particles.n, t_end=t_end,
-                                 every=CHECKPOINT_EVERY if checkpoint_every is None else checkpoint_every,
-                                 quiet=quiet, say=lambda m: echo(m, as_json), what="waves")
+        return flume.run(fl, t_end, floating=floating, **kw)
+    r = runstate.checkpointed(run, path=path, key=key, n=fl.particles.n, t_end=t_end,
+                              every=CHECKPOINT_EVERY if checkpoint_every is None else checkpoint_every,
+                              quiet=quiet, say=lambda m: echo(m, as_json), what="waves")
+    return r, key
 
 
 def _write(case, fl, r, res, path, as_json):
@@ -98,3 +160,13 @@ def _report(res, as_json):
         click.echo(f"reflection: incident H = {rf['incident_height']:.4g} m, reflected {rf['reflected_height']:.3g} m, "
                    f"K_r = {rf['coefficient']:.3f}")
     click.echo(f"wall time {res['wall_time_s']:.0f} s")
+    b = res.get("body")
+    if b is None:
+        return
+    if b["heave_amplitude"] is None:
+        click.echo(f"body: not settled (per-period heave amplitudes {', '.join(f'{a:.3g}' for a in b['period_amplitudes'])} m "
+                   f"after {b['t_on']:.3g} s); run more --periods")
+        return
+    click.echo(f"body (x = {b['x']:.3g} m): heave amplitude {b['heave_amplitude']:.4g} m over {b['periods']} periods from "
+               f"{b['settled_from']:.3g} s, RAO {b['rao']:.4g} (H = {b['height_reference']:.4g} m, the "
+               f"{b['height_reference_from']}), mean power {b['mean_power']:.4g} W/m; wall time {b['wall_time_s']:.0f} s")

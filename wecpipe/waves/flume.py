@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..floating import body as fbody
 from ..io import runstate
 from . import tank, theory
 
@@ -24,19 +25,35 @@ class FlumeRun:
     wall_time: float
     steps: int
     interrupted: bool
+    body: dict | None = None   # the floating body's series (floating.body.SERIES), if one floats
 
 
-def run(fl: tank.Flume, t_end, *, progress=None, resume=None, checkpoint=None, checkpoint_every=600.0) -> FlumeRun:
-    """Run the flume to t_end, sampling the gauges SAMPLES_PER_PERIOD times a period;
-    checkpoint(state) about every checkpoint_every seconds of wall time and on Ctrl-C, and
-    run(..., resume=state) continues from such a state."""
+@dataclass(frozen=True)
+class FloatingSpec:
+    """The flume's floating body 1 (tank.setup(..., body=True)): mass per metre of the section
+    [kg/m] and its PTO (per metre), starting at rest at its draft."""
+    mass: float
+    pto: fbody.PtoSpec
+
+
+def run(fl: tank.Flume, t_end, *, floating: FloatingSpec | None = None, progress=None, resume=None, checkpoint=None,
+        checkpoint_every=600.0) -> FlumeRun:
+    """Run the flume to t_end, sampling the gauges SAMPLES_PER_PERIOD times a period, with
+    body 1 floating in heave when `floating` is given; checkpoint(state) about every
+    checkpoint_every seconds of wall time and on Ctrl-C, and run(..., resume=state) continues
+    from such a state."""
     sim = tank.make_simulation(fl)
-    times, etas, wall0 = [], [], 0.0
+    if floating is not None:
+        fbody.attach(sim, mass=floating.mass, scale=1.0, origin=0.0, release=0.0, pto=floating.pto, body=1)
+    times, etas, wall0, before = [], [], 0.0, None
     if resume is not None:
         sim.restore(*(np.asarray(resume[k], dtype=float) for k in runstate.PARTICLE_FIELDS), float(resume["time"]),
                     int(resume["steps"]))
         times, etas = list(resume["gauge_time"]), [np.asarray(e) for e in resume["elevation"]]
         wall0 = float(resume["wall_time"])
+        if floating is not None:
+            fbody.restore(sim, resume["body"], body=1)
+            before = resume["series"]
     t0 = _time.perf_counter()
 
     def gauge(s):
@@ -44,13 +61,17 @@ def run(fl: tank.Flume, t_end, *, progress=None, resume=None, checkpoint=None, c
         etas.append(tank.elevations(s, fl))
 
     def state(s):
-        return {**runstate.particle_state(s), "wall_time": wall0 + _time.perf_counter() - t0,
-                "gauge_time": np.asarray(times), "elevation": np.asarray(etas).reshape(len(times), len(fl.gauges))}
+        st = {**runstate.particle_state(s), "wall_time": wall0 + _time.perf_counter() - t0,
+              "gauge_time": np.asarray(times), "elevation": np.asarray(etas).reshape(len(times), len(fl.gauges))}
+        if floating is not None:
+            st.update(body=fbody.state(s, body=1), series=fbody.series(s, before, body=1))
+        return st
     stats = runstate.run_saving(sim, t_end, state, progress=progress, checkpoint=checkpoint,
                                 checkpoint_every=checkpoint_every, every=fl.period / SAMPLES_PER_PERIOD,
                                 callback=gauge)
     return FlumeRun(np.asarray(times), np.asarray(etas).reshape(len(times), len(fl.gauges)),
-                    wall0 + _time.perf_counter() - t0, sim.steps, stats.interrupted)
+                    wall0 + _time.perf_counter() - t0, sim.steps, stats.interrupted,
+                    fbody.series(sim, before, body=1) if floating is not None else None)
 
 
 def arrival(fl: tank.Flume, x):

@@ -17,6 +17,7 @@ import numpy as np
 
 from .. import sph
 from ..cases import Case, CaseError
+from ..forced_heave import geometry
 from . import theory
 
 MAX_PARTICLES = 3e7
@@ -62,10 +63,11 @@ def gauge_positions(x_body, wavelength, depth):
 
 
 def setup(case: Case, *, height=None, period=None, dp=None, h_over_dp=None, periods=10.0, ramp_periods=2.0,
-          coefh=None, alpha=None) -> Flume:
+          coefh=None, alpha=None, body=False) -> Flume:
     """The empty flume of `case` for a regular wave of height H and period T (default: the
     case's [waves]); dp from --dp or H/dp (default 8); smoothing and artificial viscosity from
-    coefh and alpha (default: the case's waves.sph_coefh and waves.sph_alpha)."""
+    coefh and alpha (default: the case's waves.sph_coefh and waves.sph_alpha). body: the case's
+    body (its 2D section) at its draft at x_body, particle body 1, the fluid cleared from it."""
     w, fh, g = case.waves, case.forced_heave, case.water.gravity
     coefh = w.sph_coefh if coefh is None else float(coefh)
     alpha = w.sph_alpha if alpha is None else float(alpha)
@@ -90,7 +92,7 @@ def setup(case: Case, *, height=None, period=None, dp=None, h_over_dp=None, peri
     if H / lam > 0.142 * math.tanh(k * depth):
         raise CaseError(f"height = {H:g} m: steeper than the breaking limit H/L = 0.142 tanh(kd) "
                         f"({0.142 * math.tanh(k * depth) * lam:.3g} m at T = {T:g} s, depth {depth:g} m)")
-    x_body = BODY_WAVELENGTHS * lam
+    x_body = round(BODY_WAVELENGTHS * lam / dp) * dp   # on a lattice line: the body sits symmetric in it
     beach0 = x_body + CLEAR_WAVELENGTHS * lam
     length = math.ceil((beach0 + BEACH_WAVELENGTHS * lam) / dp) * dp
     n_est = length * depth / dp ** 2
@@ -112,10 +114,36 @@ def setup(case: Case, *, height=None, period=None, dp=None, h_over_dp=None, peri
     st = sph.SolverSettings(dim=2, dp=dp, c0=c0, coefh=coefh, rho0=case.water.density, gravity=g,
                             alpha=alpha, boundary=fh.boundary, lo=(-back, 0.0, -depth), hi=(length, 0.0, top),
                             damping=((beach0, length),), damping_rate=3.0 * omega)
-    ps = sph.assemble([(water, sph.FLUID, -1), (walls, sph.WALL, -1, wall_ghost),
-                       (paddle, sph.MOVING, 0, paddle_ghost)], dp, 2, case.water.density, g, st.eos_b, 0.0)
+    groups = [(walls, sph.WALL, -1, wall_ghost), (paddle, sph.MOVING, 0, paddle_ghost)]
+    if body:
+        water, body_group = _place_body(case, water, x_body, dp, layers, top)
+        groups.append(body_group)
+    ps = sph.assemble([(water, sph.FLUID, -1)] + groups, dp, 2, case.water.density, g, st.eos_b, 0.0)
     return Flume(dp, depth, H, T, k, stroke, length, x_body, (beach0, length), gauge_positions(x_body, lam, depth),
                  (t, xp, vp), st, ps, ramp_periods)
+
+
+def _place_body(case, water, x_body, dp, layers, top):
+    """The case's body as a 2D section at x_body (a lattice line), floating at its draft: the
+    fluid points inside it or within dp/4 of a flat face left out (geometry.setup's rules), and
+    its particle group (body 1, mDBC ghosts through its surface). Its top stays 2 dp below the
+    tank's wall top."""
+    b = case.body
+    if b.draft < 6 * dp:
+        raise CaseError(f"dp = {dp:g} m gives {b.draft / dp:.1f} particles across the draft {b.draft:g} m: at least "
+                        f"6 are needed (dp <= {b.draft / 6:.4g} m)")
+    r, draft = b.radius, b.draft
+    top_body = min(top - 2 * dp, max(3 * dp, 0.5 * draft)) if b.shape == "cylinder" else r
+    local = water - np.array([x_body, 0.0, 0.0])
+    keep = ~geometry._inside_body(local, b.shape, 2, r, draft, top_body)
+    keep &= geometry._clear_of_flat_faces(local, b.shape, 2, r, draft, top_body, dp)
+    depth = -float(np.min(water[:, 2])) + 0.5 * dp
+    blo = [math.floor(-(r + dp) / dp) * dp, 0.0, math.floor((-draft - dp + depth) / dp) * dp - depth]
+    bhi = [blo[0] + math.ceil((2 * (r + dp)) / dp) * dp, 0.0, blo[2] + math.ceil((top_body + dp - blo[2]) / dp) * dp]
+    box = sph.lattice(blo, bhi, dp, 2)
+    solid = box[geometry._inside_body(box, b.shape, 2, r, draft, top_body)]
+    pts, ghost = geometry.body_shell(solid, blo, bhi, b.shape, 2, r, draft, top_body, dp, layers * dp, 1)
+    return water[keep], (pts + np.array([x_body, 0.0, 0.0]), sph.MOVING, 1, ghost)
 
 
 def make_simulation(fl: Flume):
