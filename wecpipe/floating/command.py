@@ -1,8 +1,8 @@
 """`wecpipe decay`: the free heave decay of a case's body in SPH (the CLI only parses options).
 
-The finished run is written to OUT/NAME_decay_TAG.h5 (atomically) with its CSV and PNG; a
+The finished run is written to OUT/NAME_decay_TAG_KEY.h5 (atomically) with its CSV and PNG; a
 repeated command reads it back instead of running again, keyed by every input that changes
-the result. A run in progress saves its state beside it (OUT/.NAME_decay_TAG.checkpoint.h5,
+the result. A run in progress saves its state beside it (OUT/.NAME_decay_TAG_KEY.checkpoint.h5,
 every --checkpoint-every seconds and on Ctrl-C) and the same command continues from there.
 """
 from __future__ import annotations
@@ -76,6 +76,7 @@ def command(case_path, *, dim, offset, d_over_dp, dp, n_periods, b_pto, coulomb,
     t_end = ds.hold + n_periods * ds.period_estimate
     key = run_key(case, ds, t_end)
     tag = f"{fs.dim_label}{'' if fs.axisymmetric else 'd'}_dodp{case.body.diameter / fs.dp:.4g}_z{ds.offset:+.4g}"
+    tag += f"_{key[:8]}"   # a run with other inputs (periods, PTO, mass) never overwrites this one
     echo(f"{case.name}: decay from {ds.offset:+.4g} m, {fs.geometry}, dp = {fs.dp:.4g} m, "
          f"{fs.counts['total']} particles, {pto.label}; {t_end:.3g} s simulated "
          f"(held {ds.hold:.3g} s, then {n_periods} periods of about {ds.period_estimate:.3g} s)", as_json)

@@ -1,9 +1,9 @@
 """`wecpipe waves`: the empty 2D flume of a case (the CLI only parses options). The wave height
 and period at every gauge against the target, and the beach's reflection coefficient.
 
-The finished run is OUT/NAME_waves_TAG.h5 (atomically) with CSV and PNG; a repeated command
+The finished run is OUT/NAME_waves_TAG_KEY.h5 (atomically) with CSV and PNG; a repeated command
 reads it back, keyed by every input that changes it. A run in progress saves its state beside
-it (OUT/.NAME_waves_TAG.checkpoint.h5, every --checkpoint-every seconds and on Ctrl-C), and
+it (OUT/.NAME_waves_TAG_KEY.checkpoint.h5, every --checkpoint-every seconds and on Ctrl-C), and
 the same command continues from there.
 """
 from __future__ import annotations
@@ -53,8 +53,10 @@ def command(case_path, *, height, period, dp, h_over_dp, n_periods, checkpoint_e
     echo(f"{case.name}: flume {fl.length:.3g} m x {fl.depth:.3g} m, H = {fl.height:g} m, T = {fl.period:g} s "
          f"(wavelength {fl.wavelength:.3g} m, stroke {fl.stroke:.3g} m), dp = {fl.dp:.3g} m, "
          f"{fl.particles.n} particles, {t_end:.3g} s", as_json)
-    path = out / f"{case.name}_waves_{tag}.h5" if out else None
-    r, key = _flume(case, fl, t_end, path, None, checkpoint_every, as_json, quiet)
+    key = run_key(case, fl, t_end)
+    # the key in the name: a run with other inputs (periods, numerics) never overwrites this one
+    path = out / f"{case.name}_waves_{tag}_{key[:8]}.h5" if out else None
+    r = _flume(fl, t_end, path, key, None, checkpoint_every, as_json, quiet)
     res = flume.analyse(fl, r.time, r.elevation)
     res.update(case=case.name, run_key=key, height_target=fl.height, period_target=fl.period, dp=fl.dp,
                depth=fl.depth, wavelength=fl.wavelength, stroke=fl.stroke, length=fl.length,
@@ -93,13 +95,14 @@ def _body_run(case, fl, floating, t_end, empty, out, tag, checkpoint_every, as_j
     ptag = f"B{pto.damping:g}_F{pto.friction:g}_K{pto.stiffness:g}_m{floating.mass:.4g}"
     echo(f"  with the body at x = {fl.x_body:.3g} m ({floating.mass:.4g} kg/m, {pto.label} per metre), "
          f"{fl.particles.n} particles", as_json)
-    path = out / f"{case.name}_waves_body_{tag}_{ptag}.h5" if out else None
-    r, key = _flume(case, fl, t_end, path, floating, checkpoint_every, as_json, quiet)
+    key = run_key(case, fl, t_end, floating)
+    path = out / f"{case.name}_waves_body_{tag}_{ptag}_{key[:8]}.h5" if out else None
+    r = _flume(fl, t_end, path, key, floating, checkpoint_every, as_json, quiet)
     h_body = empty["gauges"]["body"]["height"]
     res = response.analyse(fl, r, height_at_body=h_body)
     res.update(run_key=key, x=fl.x_body, mass=floating.mass, b_pto=pto.damping, coulomb=pto.friction,
                spring=pto.stiffness, particles=fl.particles.n, steps=r.steps, wall_time_s=r.wall_time,
-               gauges=flume.analyse(fl, r.time, r.elevation)["gauges"])
+               gauges={k: g for k, g in flume.analyse(fl, r.time, r.elevation)["gauges"].items() if k != "body"})   # that one is in the body
     if path is not None:
         series = {"time": r.time, **{f"eta_{n}": r.elevation[:, j] for j, n in enumerate(fl.gauges)}}
         body_series = {f"body_{k}": v for k, v in r.body.items()}
@@ -114,9 +117,8 @@ def _body_run(case, fl, floating, t_end, empty, out, tag, checkpoint_every, as_j
     return res
 
 
-def _flume(case, fl, t_end, path, floating, checkpoint_every, as_json, quiet):
+def _flume(fl, t_end, path, key, floating, checkpoint_every, as_json, quiet):
     """The flume run of this key: read back when finished, else run (resuming a checkpoint)."""
-    key = run_key(case, fl, t_end, floating)
     names = ["time"] + [f"eta_{n}" for n in fl.gauges]
     if floating is not None:
         names += [f"body_{k}" for k in fbody.SERIES]
@@ -126,14 +128,13 @@ def _flume(case, fl, t_end, path, floating, checkpoint_every, as_json, quiet):
         series, wall, steps = got
         eta = np.column_stack([series[f"eta_{n}"] for n in fl.gauges])
         body = {k: series[f"body_{k}"] for k in fbody.SERIES} if floating is not None else None
-        return flume.FlumeRun(series["time"], eta, wall, steps, False, body), key
+        return flume.FlumeRun(series["time"], eta, wall, steps, False, body)
 
     def run(**kw):
         return flume.run(fl, t_end, floating=floating, **kw)
-    r = runstate.checkpointed(run, path=path, key=key, n=fl.particles.n, t_end=t_end,
-                              every=CHECKPOINT_EVERY if checkpoint_every is None else checkpoint_every,
-                              quiet=quiet, say=lambda m: echo(m, as_json), what="waves")
-    return r, key
+    return runstate.checkpointed(run, path=path, key=key, n=fl.particles.n, t_end=t_end,
+                                 every=CHECKPOINT_EVERY if checkpoint_every is None else checkpoint_every,
+                                 quiet=quiet, say=lambda m: echo(m, as_json), what="waves")
 
 
 def _write(case, fl, r, res, path, as_json):
