@@ -203,7 +203,8 @@ def test_waves_command_body_options(tmp_path):
     path.write_text(BODY_FLUME)
     for args, field in ((["--b-pto", "5"], "--b-pto = 5.0: only with --body"),
                         (["--body", "--coulomb", "-1"], "--coulomb = -1.0: must be a finite number >= 0"),
-                        (["--body", "--mass", "0"], "--mass = 0.0: must be a finite number > 0")):
+                        (["--body", "--mass", "0"], "--mass = 0.0: must be a finite number > 0"),
+                        (["--body", "--period", "0.35", "--h-over-dp", "2"], "body.diameter = 0.06 m: too wide")):
         r = CliRunner().invoke(cli, ["waves", str(path), *args, "--out", str(tmp_path / "o")])
         assert r.exit_code == 2 and field in r.stderr and "Traceback" not in r.output, (args, r.output)
     assert not (tmp_path / "o").exists()

@@ -116,23 +116,27 @@ def setup(case: Case, *, height=None, period=None, dp=None, h_over_dp=None, peri
                             damping=((beach0, length),), damping_rate=3.0 * omega)
     groups = [(walls, sph.WALL, -1, wall_ghost), (paddle, sph.MOVING, 0, paddle_ghost)]
     if body:
-        water, body_group = _place_body(case, water, x_body, dp, layers, top)
+        water, body_group = _place_body(case, water, x_body, lam, dp, layers, top)
         groups.append(body_group)
     ps = sph.assemble([(water, sph.FLUID, -1)] + groups, dp, 2, case.water.density, g, st.eos_b, 0.0)
     return Flume(dp, depth, H, T, k, stroke, length, x_body, (beach0, length), gauge_positions(x_body, lam, depth),
                  (t, xp, vp), st, ps, ramp_periods)
 
 
-def _place_body(case, water, x_body, dp, layers, top):
+def _place_body(case, water, x_body, lam, dp, layers, top):
     """The case's body as a 2D section at x_body (a lattice line), floating at its draft: the
     fluid points inside it or within dp/4 of a flat face left out (geometry.setup's rules), and
     its particle group (body 1, mDBC ghosts through its surface). Its top stays 2 dp below the
-    tank's wall top."""
+    tank's wall top; its radius short of lambda/4, where the last reflection gauge stands."""
     b = case.body
     if b.draft < 6 * dp:
         raise CaseError(f"dp = {dp:g} m gives {b.draft / dp:.1f} particles across the draft {b.draft:g} m: at least "
                         f"6 are needed (dp <= {b.draft / 6:.4g} m)")
     r, draft = b.radius, b.draft
+    if r + 2 * dp > 0.25 * lam:
+        raise CaseError(f"body.diameter = {b.diameter:g} m: too wide for the flume of this wave (wavelength "
+                        f"{lam:.3g} m): the reflection gauges stand from lambda/4 before the body's axis, so the "
+                        f"radius must be below {0.25 * lam - 2 * dp:.3g} m")
     top_body = min(top - 2 * dp, max(3 * dp, 0.5 * draft)) if b.shape == "cylinder" else r
     local = water - np.array([x_body, 0.0, 0.0])
     keep = ~geometry._inside_body(local, b.shape, 2, r, draft, top_body)
