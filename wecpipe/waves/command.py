@@ -104,10 +104,9 @@ def _body_run(case, fl, floating, t_end, empty, out, tag, checkpoint_every, as_j
                spring=pto.stiffness, particles=fl.particles.n, steps=r.steps, wall_time_s=r.wall_time,
                gauges={k: g for k, g in flume.analyse(fl, r.time, r.elevation)["gauges"].items() if k != "body"})   # that one is in the body
     if path is not None:
-        series = {"time": r.time, **{f"eta_{n}": r.elevation[:, j] for j, n in enumerate(fl.gauges)}}
+        series, units = _gauge_series(fl, r)
         body_series = {f"body_{k}": v for k, v in r.body.items()}
-        units = {**{k: ("s" if k == "time" else "m") for k in series},
-                 **{f"body_{k}": u for k, u in fbody.UNITS.items()}}
+        units.update({f"body_{k}": u for k, u in fbody.UNITS.items()})
         from .. import plots
         fig = plots.decay_figure(r.body, {}, f"{case.name}: body in the flume, H = {fl.height:g} m, T = {fl.period:g} s, "
                                              f"{pto.label} per metre")
@@ -137,12 +136,18 @@ def _flume(fl, t_end, path, key, floating, checkpoint_every, as_json, quiet):
                                  quiet=quiet, say=lambda m: echo(m, as_json), what="waves")
 
 
+def _gauge_series(fl, r):
+    """The gauge series of a flume run, as written to its files, and their units."""
+    series = {"time": r.time, **{f"eta_{n}": r.elevation[:, j] for j, n in enumerate(fl.gauges)}}
+    return series, {k: ("s" if k == "time" else "m") for k in series}
+
+
 def _write(case, fl, r, res, path, as_json):
     from .. import plots
-    series = {"time": r.time, **{f"eta_{n}": r.elevation[:, j] for j, n in enumerate(fl.gauges)}}
+    series, units = _gauge_series(fl, r)
     fig = plots.waves_figure(r.time, r.elevation, fl.gauges, res,
                              f"{case.name}: flume, H = {fl.height:g} m, T = {fl.period:g} s, H/dp = {fl.height / fl.dp:.3g}")
-    runstate.write_run(path, case, res, series, {k: ("s" if k == "time" else "m") for k in series},
+    runstate.write_run(path, case, res, series, units,
                        {"dim": 2, "dp": fl.dp, "particles": fl.particles.n}, fig, lambda m: echo(m, as_json))
 
 
@@ -165,8 +170,9 @@ def _report(res, as_json):
     if b is None:
         return
     if b["heave_amplitude"] is None:
-        click.echo(f"body: not settled (per-period heave amplitudes {', '.join(f'{a:.3g}' for a in b['period_amplitudes'])} m "
-                   f"after {b['t_on']:.3g} s); run more --periods")
+        amps = ", ".join(f"{a:.3g}" for a in b["period_amplitudes"])
+        seen = f"per-period heave amplitudes {amps} m" if amps else "no whole period"
+        click.echo(f"body: not settled ({seen} after {b['t_on']:.3g} s); run more --periods")
         return
     click.echo(f"body (x = {b['x']:.3g} m): heave amplitude {b['heave_amplitude']:.4g} m over {b['periods']} periods from "
                f"{b['settled_from']:.3g} s, RAO {b['rao']:.4g} (H = {b['height_reference']:.4g} m, the "

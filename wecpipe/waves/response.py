@@ -5,8 +5,6 @@ resolution.
 """
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from . import flume, tank, theory
@@ -57,11 +55,3 @@ def analyse(fl: tank.Flume, run: flume.FlumeRun, *, height_at_body=None):
                heave_phase=float(np.angle(a)), mean_power=float(np.sum(p[sel] * dt) / np.sum(dt)))
     return out
 
-
-def wave_period_of_heave(t, z, t_from):
-    """The heave's zero up-crossing period after t_from about its mean [s] (nan: too short)."""
-    sel = t >= t_from
-    if np.sum(sel) < 4:
-        return math.nan
-    zz = z[sel] - np.mean(z[sel])
-    return theory.zero_up_crossing(t[sel], zz)[0]
