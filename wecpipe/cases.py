@@ -202,12 +202,13 @@ class Case:
     pto: Pto
     forced_heave: ForcedHeave
     time_domain: TimeDomain
+    drag: Any = None   # models.drag.DragTable from [drag], or None: Cd is body.drag_coefficient
 
     @property
     def hash(self) -> str:
         """Hash of the physical content (not the file name or comments)."""
         d = {f.name: asdict(getattr(self, f.name)) for f in fields(self)
-             if f.name not in ("name", "path", "text")}
+             if f.name not in ("name", "path", "text", "drag")}   # drag: read by the models only, never cached
         # fields added later, at the value that gives the behaviour from before they existed,
         # stay out: stored runs and checkpoints of unchanged cases keep their keys
         for (table, key), value in _ADDED_FIELDS.items():
@@ -310,10 +311,10 @@ class _Section:
             raise self._err(k, self.table[k], "unknown key (allowed: " + ", ".join(sorted(self.used)) + ")")
 
 
-_SECTIONS = ("body", "water", "bem", "waves", "pto", "forced_heave", "time_domain")
+_SECTIONS = ("body", "water", "bem", "waves", "pto", "forced_heave", "time_domain", "drag")
 
 
-def parse_case(text: str, fname: str = "<case>") -> Case:
+def parse_case(text: str, fname: str = "<case>", base_dir=None) -> Case:
     """Parse and validate case text.
 
     Parameters
@@ -322,6 +323,8 @@ def parse_case(text: str, fname: str = "<case>") -> Case:
         TOML text.
     fname : str
         Name used in error messages.
+    base_dir : path, optional
+        Folder that a relative drag.file is read from (the case file's; default: the current one).
     """
     try:
         raw = tomllib.loads(text)
@@ -477,8 +480,16 @@ def parse_case(text: str, fname: str = "<case>") -> Case:
         kdur = 40.0 * math.sqrt(r / water.gravity)   # ~ 13 natural periods of radiation decay
     td = TimeDomain(spp, tper, rper, kdur)
 
+    drag = None
+    if "drag" in raw:   # SPEC [DC-2]
+        from .models.drag import parse_table
+        try:
+            drag = parse_table(raw["drag"], fname, base_dir)
+        except InputError as exc:
+            raise CaseError(str(exc)) from None
+
     return Case(name=name, path=fname, text=text, body=body, water=water, bem=bem,
-                waves=waves, pto=pto, forced_heave=forced, time_domain=td)
+                waves=waves, pto=pto, forced_heave=forced, time_domain=td, drag=drag)
 
 
 def load_case(path: str | Path) -> Case:
@@ -490,7 +501,7 @@ def load_case(path: str | Path) -> Case:
         raise CaseError(f"{p}: no such case file") from None
     except (OSError, UnicodeDecodeError) as exc:
         raise CaseError(f"{p}: cannot read: {exc}") from None
-    return parse_case(text, p.name)
+    return parse_case(text, p.name, p.parent)
 
 
 def parse_range(text: str, option: str, *, unit: str = "", positive: bool = False):

@@ -11,6 +11,8 @@ _STYLE = {"fd": "-", "td": "--", "linear": ":"}
 
 def _label(curve):
     m = {"fd": "frequency domain", "td": "time domain"}.get(curve["method"], curve["method"])
+    if curve.get("drag_model") == "table":
+        return f"{m}, Cd(KC) table"
     return f"{m}, Cd = {curve['cd']:g}"
 
 

@@ -63,7 +63,9 @@ def bem(case, periods, export, no_cache, bem_file, out, as_json, verbose):
 @cli.command()
 @case_argument
 @click.option("--height", type=float, default=None, help="Wave height H [m] (default: case waves.height).")
-@click.option("--cd", type=float, default=None, help="Drag coefficient (default: case body.drag_coefficient).")
+@click.option("--cd", default=None,
+              help="Drag: a constant Cd, 'table' (the case's [drag] Cd(KC) table) or a drag table file "
+                   "(.toml) (default: the case's [drag] table if any, and body.drag_coefficient).")
 @click.option("--periods", default=None, help="START:STOP:N wave periods [s] (default: from the case).")
 @click.option("--b-pto", type=float, default=None, help="Linear PTO damping [N s/m] (default: case pto.damping).")
 @click.option("--method", "methods", default="fd", show_default=True, help="fd, td or fd,td.")
@@ -98,18 +100,25 @@ def rao(case, height, cd, periods, b_pto, methods, bem_file, out, as_json, verbo
     if as_json:
         _emit_json(result)
     else:
+        for line in result["warnings"]:
+            click.echo(f"warning: {line}", err=True)
         for cv in result["curves"]:
             i = int(np.argmax(cv["rao"]))
-            click.echo(f"{cv['method']} Cd = {cv['cd']:g}: peak RAO {cv['rao'][i]:.4g} at T = "
+            click.echo(f"{cv['method']} {_drag_label(cv)}: peak RAO {cv['rao'][i]:.4g} at T = "
                        f"{result['period'][i]:.4g} s (heave amplitude {cv['amplitude'][i]:.4g} m)")
+
+
+def _drag_label(cv):
+    return "Cd(KC) table" if cv.get("drag_model") == "table" else f"Cd = {cv['cd']:g}"
 
 
 def _write_rao(c, result, out, as_json):
     from .. import io, plots
+    from ..models import sweeps
     stem = out / f"{c.name}_rao"
     cols = {"period [s]": result["period"]}
     for cv in result["curves"]:
-        tag = f"{cv['method']}_cd{cv['cd']:g}"
+        tag = sweeps.curve_tag(cv)
         cols[f"rao_{tag} [-]"] = cv["rao"]
         cols[f"amplitude_{tag} [m]"] = cv["amplitude"]
         cols[f"phase_{tag} [deg]"] = cv["phase_deg"]
@@ -129,7 +138,9 @@ def _write_rao(c, result, out, as_json):
 @click.option("--period", type=float, default=None, help="Wave period T [s] (default: case waves.period).")
 @click.option("--pto", type=click.Choice(["linear", "coulomb"]), default=None,
               help="PTO kind (default: case pto.kind).")
-@click.option("--cd", type=float, default=None, help="Drag coefficient (default: case body.drag_coefficient).")
+@click.option("--cd", default=None,
+              help="Drag: a constant Cd, 'table' (the case's [drag] Cd(KC) table) or a drag table file "
+                   "(.toml) (default: the case's [drag] table if any, and body.drag_coefficient).")
 @click.option("--range", "rng", default=None,
               help="START:STOP:N of the PTO setting: damping [N s/m] (linear) or force [N] (Coulomb).")
 @click.option("--method", "methods", default="fd", show_default=True, help="fd, td or fd,td.")
@@ -170,23 +181,29 @@ def power_sweep(case, height, period, pto, cd, rng, methods, bem_file, out, as_j
         _emit_json(result)
     else:
         b33 = result["radiation_damping"]
+        for line in result["warnings"]:
+            click.echo(f"warning: {line}", err=True)
         click.echo(f"{c.name}: {kind} PTO, H = {h:g} m, T = {t:g} s, B33 = {b33:.4g} N s/m")
         for cv in result["curves"]:
-            click.echo(f"  {cv['method']} Cd = {cv['cd']:g}: P_max = {cv['power_max']:.4g} W at {cv['damping_opt_argmax']:.4g} {unit}"
+            click.echo(f"  {cv['method']} {_drag_label(cv)}: P_max = {cv['power_max']:.4g} W at {cv['damping_opt_argmax']:.4g} {unit}"
                        f" (curve argmax); formula {cv['damping_opt_formula_eq']}: {cv['damping_opt_formula']:.4g} {unit}"
                        f" giving {cv['power_at_formula']:.4g} W")
 
 
 def _write_power(c, result, out, as_json):
     from .. import io, plots
+    from ..models import sweeps
     stem = out / f"{c.name}_power_{result['pto']}"
     unit = result["damping_units"]
     cols = {f"setting [{unit}]": result["damping"]}
     for cv in result["curves"]:
-        tag = f"{cv['method']}_cd{cv['cd']:g}"
+        tag = sweeps.curve_tag(cv)
         cols[f"power_{tag} [W]"] = cv["power"]
         cols[f"amplitude_{tag} [m]"] = cv["amplitude"]
-    opt = "; ".join(f"{cv['method']} Cd={cv['cd']:g}: formula {cv['damping_opt_formula']:.6g}, argmax "
+        if cv.get("drag_model") == "table":
+            cols[f"kc_{tag} [-]"] = cv["kc"]
+            cols[f"cd_{tag} [-]"] = cv["cd_used"]
+    opt = "; ".join(f"{cv['method']} {_drag_label(cv)}: formula {cv['damping_opt_formula']:.6g}, argmax "
                     f"{cv['damping_opt_argmax']:.6g} {unit}" for cv in result["curves"])
     io.write_csv(stem.with_suffix(".csv"), cols, header_comment=f"optima: {opt}")
     io.write_hdf5(stem.with_suffix(".h5"), c, result, units={"damping": unit, "power": "W", "amplitude": "m",
@@ -205,7 +222,9 @@ def _write_power(c, result, out, as_json):
 @click.option("--pto", type=click.Choice(["linear", "coulomb"]), default=None, help="PTO kind (default: case pto.kind).")
 @click.option("--b-pto", type=float, default=None,
               help="PTO damping [N s/m] (linear) or Coulomb force [N] (default: case pto.damping).")
-@click.option("--cd", type=float, default=None, help="Drag coefficient (default: case body.drag_coefficient).")
+@click.option("--cd", default=None,
+              help="Drag: a constant Cd, 'table' (the case's [drag] Cd(KC) table) or a drag table file "
+                   "(.toml) (default: the case's [drag] table if any, and body.drag_coefficient).")
 @click.option("--periods", "n_periods", type=int, default=None, help="Wave periods simulated (default: case).")
 @bem_option
 @output_options
@@ -223,24 +242,42 @@ def timeseries(case, height, period, pto, b_pto, cd, n_periods, bem_file, out, a
     t = c.waves.period if period is None else period
     kind = pto or c.pto.kind
     b = c.pto.damping if b_pto is None else b_pto
-    cdv = c.body.drag_coefficient if cd is None else cd
+    table, cdv = sweeps.parse_cd(c, cd)
+    cdv = c.body.drag_coefficient if cdv is None else cdv
     for name, val, lo in (("--height", h, 0.0), ("--period", t, 0.0)):
         if not val > lo:
             raise InputError(f"{name} = {val:g}: must be > 0")
-    if b < 0 or cdv < 0:
-        raise InputError(f"--b-pto = {b:g} / --cd = {cdv:g}: must be >= 0")
+    if b < 0:
+        raise InputError(f"--b-pto = {b:g}: must be >= 0")
     if n_periods is not None and n_periods <= c.time_domain.ramp_periods + 2:
         raise InputError(f"--periods = {n_periods}: must exceed time_domain.ramp_periods + 2 = "
                          f"{c.time_domain.ramp_periods + 2}")
     coeffs = _coeffs(c, bem_file, verbose, as_json)
     w = 2 * np.pi / t
     coeffs.check_band(w)
+    drag_info = {}
+    fd_model = cdv
+    if table is not None:   # Cd from the table at each model's own KC ([DC-2])
+        fd_model = table
+        hy = sweeps.hydro_at(c, coeffs, np.array([w]), h, table)
+        sol = fd.solve_drag(hy, b) if kind == "linear" else fd.solve_coulomb(hy, b)
+        runs, cds, kcs, it, ok = td.table_runs(c, coeffs, w, h, table, kind, np.array([float(b)]), sol.cd)
+        cdv = float(cds[0])
+        drag_info = {"drag_model": "table", "cd_fd": float(sol.cd[0]), "kc_fd": float(sol.kc[0]),
+                     "cd_td": cdv, "kc_td": float(kcs[0]), "td_iterations": it, "td_converged": ok}
+        for line in sweeps.drag_warnings([{"method": "fd", "drag_model": "table", "_table": table, "kc": sol.kc,
+                                           "several_solutions": np.flatnonzero(sol.solutions > 1).tolist()},
+                                          {"method": "td", "drag_model": "table", "_table": table, "kc": kcs,
+                                           "td_converged": ok, "td_iterations": it}], [b], "PTO setting"):
+            click.echo(f"warning: {line}", err=True)
     ts = td.simulate(c, coeffs, w, h, cdv, pto=kind, setting=b, periods=n_periods)
     models = []
     tt = ts.time
-    for label, style, cdm in (("linear theory (Cd = 0)", "linear", 0.0), (f"frequency domain, Cd = {cdv:g}", "fd", cdv)):
+    fd_label = (f"frequency domain, Cd(KC) table (Cd = {drag_info['cd_fd']:.3g} at KC {drag_info['kc_fd']:.3g})"
+                if table is not None else f"frequency domain, Cd = {cdv:g}")
+    for label, style, cdm in (("linear theory (Cd = 0)", "linear", 0.0), (fd_label, "fd", fd_model)):
         hy = sweeps.hydro_at(c, coeffs, np.array([w]), h, cdm)
-        sol = (fd.solve_linear(hy, b) if cdm == 0 and kind == "linear" else
+        sol = (fd.solve_linear(hy, b) if not hy.has_drag and kind == "linear" else
                fd.solve_drag(hy, b) if kind == "linear" else fd.solve_coulomb(hy, b))
         xi = sol.xi[0]
         z = np.real(xi * np.exp(1j * w * tt))
@@ -250,14 +287,17 @@ def timeseries(case, height, period, pto, b_pto, cd, n_periods, bem_file, out, a
                        "pto_force": f, "power": -f * v, "mean_power": float(sol.power[0])})
     n = td._analysis_periods(c)
     sl = ts.last_periods(n)
-    models.append({"label": f"time domain, Cd = {cdv:g}", "style": "td", "time": tt, "heave": ts.heave,
+    td_label = (f"time domain, Cd(KC) table (Cd = {cdv:.3g} at KC {drag_info['kc_td']:.3g})" if table is not None
+                else f"time domain, Cd = {cdv:g}")
+    models.append({"label": td_label, "style": "td", "time": tt, "heave": ts.heave,
                    "velocity": ts.velocity, "pto_force": ts.pto_force, "power": ts.power,
                    "mean_power": float(np.mean(ts.power[sl])),
                    "latched_fraction": float(np.mean(ts.velocity[sl] == 0.0))})
     result = {"case": c.name, "height": h, "period": t, "pto": kind, "setting": b, "cd": cdv,
               "mean_power": {m["style"]: m["mean_power"] for m in models},
               "heave_amplitude_td": float(abs(td.first_harmonic(ts, ts.heave, n))),
-              "latched_fraction_td": models[-1]["latched_fraction"], "added_mass_inf": ts.added_mass_inf}
+              "latched_fraction_td": models[-1]["latched_fraction"], "added_mass_inf": ts.added_mass_inf,
+              **drag_info}
     if out:
         from .. import io, plots
         stem = out / f"{c.name}_timeseries_{kind}"

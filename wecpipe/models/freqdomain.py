@@ -14,6 +14,7 @@ crawls near the locking threshold nor misses it.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -75,7 +76,8 @@ class Hydro:
     omega [rad/s], mass [kg], added_mass A33 [kg], radiation_damping B33 [N s/m],
     stiffness K33 [N/m], excitation Fe_hat [N] for the wave of the run (not per
     unit amplitude), wave_velocity v0_hat [m/s], drag_factor
-    kappa = (4/(3 pi)) rho A_d Cd [kg/m].
+    kappa = (4/(3 pi)) rho A_d Cd [kg/m]. With a Cd(KC) table ([DC-2], models.drag.DragTable)
+    drag_factor is kappa per unit Cd and Cd is read at KC = 2 pi |v'| / (omega D), D = diameter.
     """
     omega: np.ndarray
     mass: float
@@ -85,6 +87,28 @@ class Hydro:
     excitation: np.ndarray
     wave_velocity: np.ndarray
     drag_factor: float
+    drag_table: Any = None
+    diameter: float = float("nan")
+
+    @property
+    def has_drag(self):
+        return self.drag_factor > 0 and (self.drag_table is None or max(self.drag_table.cd) > 0)
+
+    def kc_of(self, s):
+        """KC = 2 pi |xi'| / D of a relative-velocity amplitude s = |v'| ([DC-2])."""
+        return 2 * np.pi * np.asarray(s, float) / (self.omega * self.diameter)
+
+    def cd_of(self, s):
+        """Cd at relative-velocity amplitude s: the table's at its KC, or None for a constant Cd."""
+        if self.drag_table is None:
+            return None
+        return self.drag_table.cd_at(self.kc_of(s), 2 * np.pi / self.omega)
+
+    def kappa(self, s):
+        """kappa of [FD-4] at relative-velocity amplitude s (constant without a table)."""
+        if self.drag_table is None:
+            return self.drag_factor
+        return self.drag_factor * self.cd_of(s)
 
     def reactance(self):
         """X = omega (m + A33) - K33 / omega [N s/m]."""
@@ -105,7 +129,10 @@ class FDSolution:
     cf : complex drag damping c_f of [FD-4] [N s/m]; pto_damping : linear or
     equivalent PTO damping used in [FD-5] [N s/m]; power : mean absorbed
     power [W]; stuck : True where a Coulomb PTO locks the body;
-    iterations : iterations used (max over points).
+    iterations : iterations used (max over points); kc : KC of the relative motion
+    ([DC-2]); cd : the Cd used at each point; solutions : how many self-consistent
+    motions a point has (1 with a constant Cd; more where a Cd(KC) table falls faster
+    than 1/KC, and the smallest is the one returned).
     """
     xi: np.ndarray
     velocity: np.ndarray
@@ -114,6 +141,9 @@ class FDSolution:
     power: np.ndarray
     stuck: np.ndarray
     iterations: int
+    kc: Any = None
+    cd: Any = None
+    solutions: Any = None
 
 
 def _name(point_label, i):
@@ -130,6 +160,8 @@ def _drag_velocity(hydro: Hydro, b_pto, point_label):
     linear solution |G|/|Zv| (an upper bound) converges monotonically. This is
     [FD-4]/[FD-5] solved exactly rather than by a relaxed fixed point.
     """
+    if hydro.drag_table is not None:
+        return _drag_velocity_table(hydro, b_pto, point_label)
     a = hydro.radiation_damping + b_pto
     x = hydro.reactance()
     kappa = hydro.drag_factor
@@ -163,7 +195,73 @@ def _drag_velocity(hydro: Hydro, b_pto, point_label):
     # v = v' + v0 = (Fe + kappa s v0) / (Zv + kappa s): no cancellation when Zv is large
     v = (hydro.excitation + kappa * s * v0) / (zv + kappa * s)
     vrel = v - v0
-    return v, vrel, it
+    return v, vrel, it, np.ones(np.shape(v), int)
+
+
+SCAN_PER_DECADE = 20    # grid of the root scan with a Cd(KC) table, plus the table's own knots
+SCAN_DECADES = 14
+
+
+def _drag_velocity_table(hydro: Hydro, b_pto, point_label):
+    """[FD-4]/[FD-5] with Cd from a table at the KC of the point's own relative motion ([DC-2]).
+
+    The scalar equation of _drag_velocity becomes g(s) = s |Zv + kappa(s) s| - |G| = 0 with
+    kappa(s) = kappa_1 Cd(KC(s)). g(0) < 0 and g >= 0 at the linear bound |G|/|Zv|, so a root
+    exists; it is unique while Cd s grows with s, but a table that falls faster than 1/KC can
+    give several. All are found by a scan of g over 14 decades below the bound (20 points a
+    decade and the table's knots, between which Cd is smooth) and the smallest is refined by
+    bisection to round-off; the count is returned so callers can report the point.
+    """
+    a = np.asarray(hydro.radiation_damping + b_pto, float)
+    x = hydro.reactance()
+    zv = a + 1j * x
+    v0 = hydro.wave_velocity
+    g_abs = np.abs(hydro.excitation - zv * v0)
+    zv, v0, g_abs, w = np.broadcast_arrays(zv, v0, g_abs, hydro.omega)
+    k_min = hydro.drag_factor * min(hydro.drag_table.cd)
+    zabs = np.abs(zv)
+    if np.any((zabs == 0) & (k_min == 0)):
+        raise ConvergenceError(f"{_name(point_label, int(np.argmax(zabs.ravel() == 0)))}: "
+                               "no damping at resonance and a zero Cd in the table: the amplitude is unbounded")
+    with np.errstate(divide="ignore"):
+        s_up = np.minimum(np.where(zabs > 0, g_abs / np.where(zabs > 0, zabs, 1), np.inf),
+                          np.sqrt(g_abs / k_min) if k_min > 0 else np.inf)
+    s_up = np.maximum(s_up, 1e-300) * (1 + 1e-12)
+
+    def g(s, zz=zv, gg=g_abs, ww=w):
+        hy = _at(hydro, ww)
+        return s * np.abs(zz + hy.kappa(s) * s) - gg
+
+    n_grid = SCAN_PER_DECADE * SCAN_DECADES + 1
+    grid = s_up[..., None] * np.logspace(-SCAN_DECADES, 0, n_grid)
+    knots = np.asarray(hydro.drag_table.kc)[None, :] * (w.reshape(-1, 1) * hydro.diameter / (2 * np.pi))
+    knots = knots.reshape(w.shape + (-1,))
+    grid = np.sort(np.concatenate([grid, np.clip(knots, grid[..., :1], grid[..., -1:])], axis=-1), axis=-1)
+    ge = g(grid, zv[..., None], g_abs[..., None], w[..., None]) >= 0
+    change = ~ge[..., :-1] & ge[..., 1:]
+    n_sol = np.maximum((ge[..., 1:] != ge[..., :-1]).sum(axis=-1), 1)
+    first = np.argmax(change, axis=-1)
+    lo = np.take_along_axis(grid, first[..., None], -1)[..., 0]
+    hi = np.take_along_axis(grid, first[..., None] + 1, -1)[..., 0]
+    lo = np.where(ge[..., 0], 0.0, lo)          # g >= 0 already at the grid's start: s ~ 0
+    hi = np.where(ge[..., 0], grid[..., 0], hi)
+    it = 0
+    for it in range(1, 200):   # bisection: the bracket halves each step, 1.12 -> 1e-16 in ~50
+        mid = 0.5 * (lo + hi)
+        up = g(mid) >= 0
+        hi = np.where(up, mid, hi)
+        lo = np.where(up, lo, mid)
+        if np.all(hi - lo <= 1e-16 * hi):
+            break
+    s = hi
+    kap = hydro.kappa(s) if np.ndim(s) else hydro.kappa(np.asarray(s))
+    v = (hydro.excitation + kap * s * v0) / (zv + kap * s)
+    return v, v - v0, it, n_sol
+
+
+def _at(hydro, omega):
+    """hydro with omega reshaped (for the scan's extra axis); only kappa() reads it."""
+    return Hydro(omega, hydro.mass, 0.0, 0.0, 0.0, 0.0, 0.0, hydro.drag_factor, hydro.drag_table, hydro.diameter)
 
 
 def solve_linear(hydro: Hydro, pto_damping) -> FDSolution:
@@ -193,7 +291,7 @@ def _label(hydro, b_pto, what):
 def cf_of(hydro: Hydro, v, vrel):
     """[FD-4]: c_f = (4/(3 pi)) rho A_d Cd |v'| v'/v (complex) [N s/m]."""
     with np.errstate(divide="ignore", invalid="ignore"):
-        cf = hydro.drag_factor * np.abs(vrel) * np.where(np.abs(v) > 0, vrel / np.where(np.abs(v) > 0, v, 1), 1.0)
+        cf = hydro.kappa(np.abs(vrel)) * np.abs(vrel) * np.where(np.abs(v) > 0, vrel / np.where(np.abs(v) > 0, v, 1), 1.0)
     return cf
 
 
@@ -208,14 +306,22 @@ def solve_drag(hydro: Hydro, pto_damping) -> FDSolution:
         Linear PTO damping B_pto [N s/m], broadcast against hydro.omega.
     """
     pto_damping = np.asarray(pto_damping, dtype=float)
-    v, vrel, it = _drag_velocity(hydro, pto_damping, _label(hydro, pto_damping, "drag-corrected model"))
+    v, vrel, it, n_sol = _drag_velocity(hydro, pto_damping, _label(hydro, pto_damping, "drag-corrected model"))
     w = hydro.omega
     xi = v / (1j * w)
     cf = cf_of(hydro, v, vrel)
     _check_fixed_point(hydro, xi, cf, pto_damping, "drag-corrected model")
     power = 0.5 * pto_damping * w ** 2 * np.abs(xi) ** 2   # [FD-2]
     return FDSolution(xi, v, cf, np.broadcast_to(pto_damping, xi.shape).astype(float), power,
-                      np.zeros(xi.shape, bool), it)
+                      np.zeros(xi.shape, bool), it, *_kc_cd(hydro, vrel), n_sol)
+
+
+def _kc_cd(hydro, vrel):
+    """KC of the relative motion and the Cd used there ([DC-2]; a constant Cd's is nan)."""
+    s = np.abs(vrel)
+    kc = hydro.kc_of(s) if np.isfinite(hydro.diameter) else np.full(np.shape(s), np.nan)
+    cd = hydro.cd_of(s)
+    return kc, (np.full(np.shape(s), np.nan) if cd is None else np.broadcast_to(cd, np.shape(s)))
 
 
 def _check_fixed_point(hydro, xi, cf, b_pto, what):
@@ -258,16 +364,17 @@ def solve_coulomb(hydro: Hydro, friction) -> FDSolution:
 
     def h(logu):
         u = np.exp(logu)
-        v, _, _ = _drag_velocity(hydro, beta / u, label)
+        v = _drag_velocity(hydro, beta / u, label)[0]
         return np.log(np.maximum(np.abs(v), 1e-300)) - logu
 
-    v_free, _, _ = _drag_velocity(hydro, np.zeros(shape), label)
+    v_free = _drag_velocity(hydro, np.zeros(shape), label)[0]
     u_hi = np.maximum(np.abs(v_free), 1e-300)
     lo = np.log(u_hi) - 40.0   # 1e-17 of the free motion
     hi = np.log(u_hi) + 1e-9
     # Locking: as u -> 0, v -> u (Fe + kappa |v0| v0) / beta, so the body moves
     # iff the first-harmonic wave force on the body at rest exceeds 4 B_c / pi.
-    f_rest = np.abs(hydro.excitation + hydro.drag_factor * np.abs(hydro.wave_velocity) * hydro.wave_velocity)
+    v0_abs = np.abs(hydro.wave_velocity)
+    f_rest = np.abs(hydro.excitation + hydro.kappa(v0_abs) * v0_abs * hydro.wave_velocity)
     moving = (bc == 0) | (np.broadcast_to(f_rest, shape) > beta)
     h_lo = np.where(moving, h(lo), 1.0)
     h_hi = h(hi)
@@ -303,7 +410,7 @@ def solve_coulomb(hydro: Hydro, friction) -> FDSolution:
     u = np.exp(logu)
     with np.errstate(divide="ignore"):
         b_eq = np.where(moving & (bc > 0), beta / u, np.where(bc == 0, 0.0, np.inf))   # [FD-7]
-    v, vrel, _ = _drag_velocity(hydro, np.where(np.isfinite(b_eq), b_eq, 0.0), label)
+    v, vrel, _, n_sol = _drag_velocity(hydro, np.where(np.isfinite(b_eq), b_eq, 0.0), label)
     v = np.where(moving, v, 0)
     vrel = np.where(moving, vrel, -hydro.wave_velocity)
     w = hydro.omega
@@ -312,7 +419,7 @@ def solve_coulomb(hydro: Hydro, friction) -> FDSolution:
     if np.any(moving):
         _check_fixed_point(hydro, np.where(moving, xi, 0), cf, np.where(moving & np.isfinite(b_eq), b_eq, 0), "Coulomb PTO")
     power = 2.0 / np.pi * bc * w * np.abs(xi)   # [FD-8]
-    return FDSolution(xi, v, cf, b_eq, power, ~moving, it)
+    return FDSolution(xi, v, cf, b_eq, power, ~moving, it, *_kc_cd(hydro, vrel), np.where(moving, n_sol, 1))
 
 
 def optimal_linear_damping(hydro: Hydro, max_iter=500):
@@ -324,7 +431,7 @@ def optimal_linear_damping(hydro: Hydro, max_iter=500):
     x0 = hydro.reactance()
     b = np.sqrt(hydro.radiation_damping ** 2 + x0 ** 2)    # [FD-3]
     sol = solve_drag(hydro, b)
-    if hydro.drag_factor == 0:
+    if not hydro.has_drag:
         return b, sol
     for i in range(max_iter):
         cf = sol.cf

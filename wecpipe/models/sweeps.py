@@ -8,7 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import freqdomain as fd
+from . import drag, freqdomain as fd
+from .drag import DragTable
 from ..cases import Case
 from ..errors import InputError
 from ..bem.hydro import HydroCoefficients
@@ -24,24 +25,102 @@ def parse_methods(text: str):
 
 
 def hydro_at(case: Case, coeffs: HydroCoefficients, omega, height, cd) -> fd.Hydro:
-    """Everything [FD-1..9] needs at the given frequencies for a wave of height H."""
+    """Everything [FD-1..9] needs at the given frequencies for a wave of height H; cd is a
+    number or a Cd(KC) table (models.drag.DragTable, [DC-2])."""
     a, b, fe = coeffs.at(omega)
     v0 = fd.wave_vertical_velocity(omega, height, case.water.depth, case.body.drag_depth, case.water.gravity)
+    table = cd if isinstance(cd, DragTable) else None
     return fd.Hydro(omega=np.asarray(omega, float), mass=case.body.mass, added_mass=a, radiation_damping=b,
                     stiffness=coeffs.hydrostatic_stiffness, excitation=fe * (0.5 * height), wave_velocity=v0,
-                    drag_factor=fd.drag_factor(case.water.density, case.body.waterplane_area, cd))
+                    drag_factor=fd.drag_factor(case.water.density, case.body.waterplane_area,
+                                               1.0 if table is not None else cd),
+                    drag_table=table, diameter=case.body.diameter)
+
+
+def parse_cd(case: Case, text):
+    """--cd: None (the case's: its [drag] table if it has one, and body.drag_coefficient), "table"
+    (the case's [drag] table), the path of a drag table file (.toml), or a number."""
+    if text is None:
+        return case.drag, None
+    t = str(text).strip()
+    if t == "table":
+        if case.drag is None:
+            raise InputError(f"--cd = table: {case.path} has no [drag] table (SPEC [DC-2]; docs/models.md, "
+                             "'Amplitude-dependent drag')")
+        return case.drag, None
+    if t.endswith(".toml"):
+        return drag.load_table(t, f"--cd = {t!r}"), None
+    try:
+        c = float(t)
+    except ValueError:
+        raise InputError(f"--cd = {text!r}: must be a number >= 0, 'table' or a drag table file (.toml)") from None
+    if not (np.isfinite(c) and c >= 0):
+        raise InputError(f"--cd = {text!r}: must be a finite number >= 0")
+    return None, c
 
 
 def cd_list(case: Case, cd):
-    """Cd = 0 (linear theory) and the given Cd (default: the case's), without duplicates."""
-    c = case.body.drag_coefficient if cd is None else float(cd)
-    if c < 0:
-        raise InputError(f"--cd = {c:g}: must be >= 0")
-    return [0.0] if c == 0 else [0.0, c]
+    """The drag models to draw: Cd = 0 (linear theory), a Cd(KC) table when one is selected, and
+    the constant Cd (the given one, else the case's when > 0), without duplicates."""
+    table, const = parse_cd(case, cd)
+    if const is None:
+        const = case.body.drag_coefficient
+    out = [0.0]
+    if table is not None:
+        out.append(table)
+    if const > 0:
+        out.append(const)
+    return out
+
+
+def _drag_fields(model, kc, cd_used, solutions=None):
+    """The curve's drag model fields (cd stays a number for constant Cd: the JSON contract)."""
+    if isinstance(model, DragTable):
+        out = {"cd": None, "drag_model": "table", "cd_used": cd_used, "kc": kc,
+               "drag_table": {"kc": list(model.kc), "cd": list(model.cd), "source": model.source}}
+        if solutions is not None:
+            out["several_solutions"] = np.flatnonzero(np.asarray(solutions) > 1).tolist()
+        return out
+    return {"cd": float(model), "drag_model": "none" if model == 0 else "constant", "kc": kc}
+
+
+def curve_tag(cv):
+    """Column tag of a curve: fd_cd1.5, td_cdtable."""
+    return f"{cv['method']}_cd" + ("table" if cv.get("drag_model") == "table" else f"{cv['cd']:g}")
+
+
+def drag_warnings(curves, settings, what):
+    """Lines for stderr: table KCs outside the table (ends held, [DC-2]) and points with
+    several self-consistent motions."""
+    lines = []
+    for cv in curves:
+        if cv.get("drag_model") != "table":
+            continue
+        table = cv["_table"]
+        out = table.outside(cv["kc"])
+        if out:
+            lo, hi = table.kc_range
+            lines.append(f"{cv['method']} with the Cd(KC) table: KC {', '.join(f'{k:g}' for k in out[:6])}"
+                         f"{' ...' if len(out) > 6 else ''} outside the table's {lo:.3g} to {hi:.3g}: "
+                         "the end value of Cd is held there")
+        for i in cv.get("several_solutions", [])[:3]:
+            lines.append(f"{cv['method']} with the Cd(KC) table at {what} {settings[i]:.4g}: several motions "
+                         "satisfy [FD-5] with Cd at their own KC (the table falls faster than 1/KC); the "
+                         "smallest is shown")
+        if cv.get("td_converged") is False:
+            lines.append(f"td with the Cd(KC) table: Cd did not settle within {cv['td_iterations']} runs per point")
+    return lines
+
+
+def _td_table(case, coeffs, omega, height, table, pto, settings, sol_fd):
+    from . import timedomain as td
+    runs, cd, kc, it, ok = td.table_runs(case, coeffs, omega, height, table, pto, settings, sol_fd.cd)
+    return runs, {"cd_used": cd, "kc": kc, "td_iterations": it, "td_converged": ok}
 
 
 def rao(case: Case, coeffs: HydroCoefficients, *, height, periods, pto_damping, cds, methods=("fd",)):
-    """RAO |xi|/(H/2) against period for each method and Cd, linear PTO of damping pto_damping."""
+    """RAO |xi|/(H/2) against period for each method and drag model (a Cd or a Cd(KC) table),
+    linear PTO of damping pto_damping."""
     periods = np.asarray(periods, float)
     omega = 2 * np.pi / periods
     coeffs.check_band(omega)
@@ -49,17 +128,40 @@ def rao(case: Case, coeffs: HydroCoefficients, *, height, periods, pto_damping, 
     for method in methods:
         for cd in cds:
             h = hydro_at(case, coeffs, omega, height, cd)
+            sol = fd.solve_drag(h, pto_damping)
+            fields = _drag_fields(cd, sol.kc, sol.cd, sol.solutions)
             if method == "fd":
-                sol = fd.solve_drag(h, pto_damping)
                 xi = sol.xi
             else:
                 from . import timedomain as td
-                xi = td.steady_amplitudes(case, coeffs, omega, height, cd, pto="linear",
-                                          setting=np.full(omega.shape, float(pto_damping)))
-            curves.append({"method": method, "cd": cd, "rao": np.abs(xi) / (0.5 * height),
-                           "amplitude": np.abs(xi), "phase_deg": np.degrees(np.angle(xi))})
+                setting = np.full(omega.shape, float(pto_damping))
+                if isinstance(cd, DragTable):
+                    runs, extra = _td_table(case, coeffs, omega, height, cd, "linear", setting, sol)
+                    fields.update(extra)
+                else:
+                    runs = td.steady_runs(case, coeffs, omega, height, cd, "linear", setting)
+                    n = td._analysis_periods(case)
+                    fields["kc"] = np.array([td.relative_kc(case, ts, n) for ts in runs])
+                xi = td.steady_amplitudes(case, coeffs, omega, height, None, pto="linear", setting=setting,
+                                          runs=runs)
+            curves.append({"method": method, **fields, "rao": np.abs(xi) / (0.5 * height),
+                           "amplitude": np.abs(xi), "phase_deg": np.degrees(np.angle(xi)),
+                           "_table": cd if isinstance(cd, DragTable) else None})
+    warnings = drag_warnings(curves, periods, "period")
+    for cv in curves:
+        del cv["_table"]
     return {"case": case.name, "height": height, "damping": float(pto_damping), "period": periods,
-            "curves": curves, "interpolation": coeffs.interpolation, "bem_source": coeffs.source}
+            "curves": curves, "interpolation": coeffs.interpolation, "bem_source": coeffs.source,
+            "warnings": warnings}
+
+
+def _optimum(case, coeffs, omega, height, cd, pto):
+    """The formula optimum at one frequency: [FD-3]/[FD-6] (linear) or [FD-9] (Coulomb)."""
+    h1 = hydro_at(case, coeffs, np.array([omega]), height, cd)
+    b_opt, sol_opt = fd.optimal_linear_damping(h1)
+    if pto == "linear":
+        return h1, float(b_opt[0]), "[FD-3]" if not h1.has_drag else "[FD-6]"
+    return h1, float(np.pi / 4.0 * omega * np.abs(sol_opt.xi[0]) * b_opt[0]), "[FD-9]"
 
 
 def power_sweep(case: Case, coeffs: HydroCoefficients, *, height, period, pto, settings, cds, methods=("fd",)):
@@ -71,17 +173,11 @@ def power_sweep(case: Case, coeffs: HydroCoefficients, *, height, period, pto, s
     for method in methods:
         for cd in cds:
             h = hydro_at(case, coeffs, np.full(settings.shape, omega), height, cd)
-            h1 = hydro_at(case, coeffs, np.array([omega]), height, cd)
-            b_opt, sol_opt = fd.optimal_linear_damping(h1)
-            if pto == "linear":
-                formula = float(b_opt[0])
-                formula_name = "[FD-3]" if cd == 0 else "[FD-6]"
-            else:
-                formula = float(np.pi / 4.0 * omega * np.abs(sol_opt.xi[0]) * b_opt[0])   # [FD-9]
-                formula_name = "[FD-9]"
+            h1, formula, formula_name = _optimum(case, coeffs, omega, height, cd, pto)
+            solve = fd.solve_drag if pto == "linear" else fd.solve_coulomb
+            sol = solve(h, settings)
+            fields = _drag_fields(cd, sol.kc, sol.cd, sol.solutions)
             if method == "fd":
-                solve = fd.solve_drag if pto == "linear" else fd.solve_coulomb
-                sol = solve(h, settings)
                 power, amp, stuck = sol.power, np.abs(sol.xi), sol.stuck
 
                 def pfun(x, solve=solve, h1=h1):
@@ -90,21 +186,37 @@ def power_sweep(case: Case, coeffs: HydroCoefficients, *, height, period, pto, s
                 p_formula = float(pfun(np.array([formula]))[0])
             else:
                 from . import timedomain as td
-                res = td.steady_power(case, coeffs, omega, height, cd, pto=pto, settings=settings)
+                table = isinstance(cd, DragTable)
+                runs = None
+                if table:
+                    runs, extra = _td_table(case, coeffs, omega, height, cd, pto, settings, sol)
+                    fields.update(extra)
+                res = td.steady_power(case, coeffs, omega, height, None if table else cd, pto=pto,
+                                      settings=settings, runs=runs)
                 power, amp, stuck = res["power"], res["amplitude"], res["stuck"]
+                fields["kc"] = res["kc"]
                 i = int(np.nanargmax(power))
                 x_max, p_max = float(settings[i]), float(power[i])
-                p_formula = float(td.steady_power(case, coeffs, omega, height, cd, pto=pto,
-                                                  settings=np.array([formula]))["power"][0])
+                if table:   # the formula point at the Cd the table gives at its own TD motion
+                    sol1 = solve(h1, np.array([formula]))
+                    r1, _ = _td_table(case, coeffs, omega, height, cd, pto, np.array([formula]), sol1)
+                    p_formula = float(td.steady_power(case, coeffs, omega, height, None, pto=pto,
+                                                      settings=np.array([formula]), runs=r1)["power"][0])
+                else:
+                    p_formula = float(td.steady_power(case, coeffs, omega, height, cd, pto=pto,
+                                                      settings=np.array([formula]))["power"][0])
             curves.append({
-                "method": method, "cd": cd, "power": power, "amplitude": amp,
+                "method": method, **fields, "power": power, "amplitude": amp,
                 "damping_opt_formula": formula, "damping_opt_formula_eq": formula_name,
                 "power_at_formula": p_formula,
                 "damping_opt_argmax": x_max, "power_max": p_max,
                 "argmax_over_formula": x_max / formula if formula > 0 else None,
-                "stuck": stuck,
+                "stuck": stuck, "_table": cd if isinstance(cd, DragTable) else None,
             })
+    warnings = drag_warnings(curves, settings, "PTO setting")
+    for cv in curves:
+        del cv["_table"]
     return {"case": case.name, "height": height, "period": float(period), "pto": pto,
             "damping": settings, "damping_units": "N s/m" if pto == "linear" else "N",
             "radiation_damping": float(coeffs.at(omega)[1]), "curves": curves,
-            "interpolation": coeffs.interpolation, "bem_source": coeffs.source}
+            "interpolation": coeffs.interpolation, "bem_source": coeffs.source, "warnings": warnings}

@@ -105,6 +105,7 @@ class TimeSeries:
     elevation: np.ndarray
     period: float
     added_mass_inf: float
+    wave_velocity: np.ndarray = None   # incident vertical velocity at the drag depth [m/s]
 
     @property
     def power(self):
@@ -167,7 +168,7 @@ def simulate(case: Case, coeffs: HydroCoefficients, omega, height, cd, *, pto="l
     out = _core.cummins_run(case.body.mass + kernel.added_mass_inf, coeffs.hydrostatic_stiffness, dt, drag, p,
                             float(z0), float(v0), f_exc, v_wave, kernel.values)
     return TimeSeries(t, out["z"], out["v"], f_exc, out["f_rad"], out["f_drag"], out["f_pto"],
-                      r * np.real(0.5 * height * e), period, kernel.added_mass_inf)
+                      r * np.real(0.5 * height * e), period, kernel.added_mass_inf, v_wave)
 
 
 def first_harmonic(ts: TimeSeries, x, n_periods):
@@ -185,34 +186,67 @@ def _analysis_periods(case: Case):
 
 
 def steady_runs(case, coeffs, omega, height, cd, pto, settings):
-    """Run one simulation per (omega, setting) pair, two threads (the C++ releases the GIL)."""
+    """Run one simulation per (omega, setting) pair, two threads (the C++ releases the GIL);
+    cd is one drag coefficient or one per point."""
     omega = np.broadcast_to(np.asarray(omega, float), np.shape(settings))
     settings = np.asarray(settings, float)
+    cd = np.broadcast_to(np.asarray(cd, float), settings.shape)
     kernels = {}
     for w in np.unique(omega):
         kernels[w] = radiation_kernel(coeffs, 2 * np.pi / w / case.time_domain.steps_per_period,
                                       case.time_domain.kernel_duration)
 
     def one(i):
-        return simulate(case, coeffs, float(omega.flat[i]), height, cd, pto=pto, setting=float(settings.flat[i]),
-                        kernel=kernels[omega.flat[i]])
+        return simulate(case, coeffs, float(omega.flat[i]), height, float(cd.flat[i]), pto=pto,
+                        setting=float(settings.flat[i]), kernel=kernels[omega.flat[i]])
     import os
     with ThreadPoolExecutor(max_workers=min(os.cpu_count() or 1, 8)) as ex:
         return list(ex.map(one, range(settings.size)))
 
 
-def steady_amplitudes(case, coeffs, omega, height, cd, *, pto, setting):
+def relative_kc(case, ts: TimeSeries, n_periods):
+    """KC = 2 pi |V'| / (omega D) of the first harmonic V' of the relative velocity v - v_wave over
+    the last n periods: the KC at which a Cd(KC) table is read ([DC-2], as the frequency domain)."""
+    vr = first_harmonic(ts, ts.velocity - ts.wave_velocity, n_periods)
+    return 2 * np.pi * abs(vr) / ((2 * np.pi / ts.period) * case.body.diameter)
+
+
+TABLE_TOL = 1e-3       # Cd change between iterations at which a table run counts as self-consistent
+TABLE_ITERATIONS = 8
+
+
+def table_runs(case, coeffs, omega, height, table, pto, settings, cd_start):
+    """Steady runs with Cd from a Cd(KC) table at the KC of each run's own steady relative motion.
+
+    Cd is fixed within a run (the Morison force of SPEC section 4 with a constant Cd) and
+    updated between runs: start from cd_start (the frequency domain's table Cd), run, read Cd at
+    the run's KC, repeat until no point's Cd moves by more than TABLE_TOL relative. Returns
+    (runs, cd per point, kc per point, iterations, converged)."""
+    n = _analysis_periods(case)
+    cd = np.asarray(cd_start, float) * np.ones(np.shape(settings))
+    period = 2 * np.pi / np.broadcast_to(np.asarray(omega, float), np.shape(settings))
+    for it in range(1, TABLE_ITERATIONS + 1):
+        runs = steady_runs(case, coeffs, omega, height, cd, pto, settings)
+        kc = np.array([relative_kc(case, ts, n) for ts in runs]).reshape(np.shape(settings))
+        cd_new = table.cd_at(kc, period)
+        if np.all(np.abs(cd_new - cd) <= TABLE_TOL * np.maximum(np.abs(cd_new), 1e-12)):
+            return runs, cd, kc, it, True
+        cd = cd_new
+    return runs, cd, kc, TABLE_ITERATIONS, False
+
+
+def steady_amplitudes(case, coeffs, omega, height, cd, *, pto, setting, runs=None):
     """First-harmonic complex heave amplitude in steady state, per point."""
     n = _analysis_periods(case)
-    runs = steady_runs(case, coeffs, omega, height, cd, pto, setting)
+    runs = runs if runs is not None else steady_runs(case, coeffs, omega, height, cd, pto, setting)
     return np.array([first_harmonic(ts, ts.heave, n) for ts in runs])
 
 
-def steady_power(case, coeffs, omega, height, cd, *, pto, settings):
+def steady_power(case, coeffs, omega, height, cd, *, pto, settings, runs=None):
     """Mean absorbed power, first-harmonic heave amplitude and the fraction of
     time the body is held at rest (Coulomb latching), over the last steady periods."""
     n = _analysis_periods(case)
-    runs = steady_runs(case, coeffs, omega, height, cd, pto, settings)
+    runs = runs if runs is not None else steady_runs(case, coeffs, omega, height, cd, pto, settings)
     power, amp, stuck, latched = [], [], [], []
     for ts in runs:
         sl = ts.last_periods(n)
@@ -222,4 +256,4 @@ def steady_power(case, coeffs, omega, height, cd, *, pto, settings):
         latched.append(frac)
         stuck.append(frac > 0.999)
     return {"power": np.array(power), "amplitude": np.array(amp), "stuck": np.array(stuck),
-            "latched_fraction": np.array(latched)}
+            "latched_fraction": np.array(latched), "kc": np.array([relative_kc(case, ts, n) for ts in runs])}
