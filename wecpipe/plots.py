@@ -178,3 +178,33 @@ def convergence_figure(rows, reference, extrapolated=None):
 
 def close(fig):
     plt.close(fig)
+
+
+def drag_figure(name, points, fits, published):
+    """Cd against KC from a forced-heave amplitude study: error bars of the per-period spread and
+    the resolution uncertainty (in quadrature), the fitted Cd = a KC^-b per period, and the
+    published points of SPEC section 1."""
+    import math
+    import numpy as np
+    fig, ax = plt.subplots(figsize=(6.5, 4.5))
+    for t in sorted({p["period"] for p in points}):
+        sel = [p for p in points if p["period"] == t]
+        kc = np.array([p["kc"] for p in sel])
+        err = [math.hypot(p["spread"], p["resolution_uncertainty"] or 0.0) for p in sel]
+        line = ax.errorbar(kc, [p["cd"] for p in sel], yerr=err, fmt="o", capsize=3,
+                           label=f"SPH forced heave, T = {t:.3g} s")[0]
+        f = fits.get(t)
+        if f is not None:
+            x = np.geomspace(*f["kc_range"], 50)
+            ax.plot(x, f["a"] * x ** -f["b"], "-", color=line.get_color(), lw=1,
+                    label=f"Cd = {f['a']:.3g} KC^-{f['b']:.3g} (R^2 {f['r2']:.3f})")
+    for i, q in enumerate(published):
+        ax.plot([q["kc"]], [q["cd"]], ("ks", "k^", "kD")[i % 3], mfc="none", ms=8, label=q["what"])
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("KC = 2 pi a / D [-]")
+    ax.set_ylabel("Cd [-]")
+    ax.set_title(f"{name}: drag coefficient against Keulegan-Carpenter number")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=8)
+    return fig

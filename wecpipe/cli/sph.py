@@ -81,13 +81,20 @@ def simulate(case, out, no_vtk, as_json, quiet, resume):
 @click.option("--d-over-dp-sweep", default=None,
               help="N1,N2,...: convergence study over these D/dp (with three or more: Richardson "
                    "extrapolation and GCI band of A33, B33, Cd over the three finest).")
+@click.option("--amplitudes", default=None,
+              help="A1,A2,... [m]: a Cd(KC) table over these amplitudes, written as OUT/NAME_drag.toml for a "
+                   "case's [drag] (docs/models.md, 'Amplitude-dependent drag').")
+@click.option("--forcing-periods", default=None,
+              help="T1,T2,... [s]: the table over these forcing periods too (--periods is the number of "
+                   "periods simulated).")
 @click.option("--checkpoint-every", type=float, default=None, metavar="SECONDS",
               help="Wall time between checkpoints of a run in progress, with --out (default 600: a crash "
                    "loses at most ten minutes; shorter on a machine that may be stopped without warning).")
 @bem_option
 @output_options
 def forced_heave(case, amplitude, period, dp, d_over_dp, alpha, inviscid, b33_source, n_periods, boundary, body_refine, remesh, quarter,
-                 dim, axisymmetric, dp_sweep, d_over_dp_sweep, checkpoint_every, bem_file, out, as_json, verbose):
+                 dim, axisymmetric, dp_sweep, d_over_dp_sweep, amplitudes, forcing_periods, checkpoint_every, bem_file,
+                 out, as_json, verbose):
     """SPH forced-heave test: added mass A33, radiation damping B33 and drag coefficient Cd
     from the Fourier analysis of the fluid force (docs/method.md section 6), with per-period spread.
 
@@ -102,7 +109,8 @@ def forced_heave(case, amplitude, period, dp, d_over_dp, alpha, inviscid, b33_so
     study.command(case, amplitude=amplitude, period=period, dp=dp, d_over_dp=d_over_dp, alpha=alpha,
                   inviscid=inviscid, b33_source=b33_source, n_periods=n_periods, boundary=boundary,
                   body_refine=body_refine, remesh=remesh, quarter=quarter, dim=dim, dp_sweep=dp_sweep,
-                  d_over_dp_sweep=d_over_dp_sweep, checkpoint_every=checkpoint_every, bem_file=bem_file, out=out,
+                  d_over_dp_sweep=d_over_dp_sweep, amplitudes=amplitudes, forcing_periods=forcing_periods,
+                  checkpoint_every=checkpoint_every, bem_file=bem_file, out=out,
                   as_json=as_json, verbose=verbose)
 
 

@@ -12,6 +12,7 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
+import os
 
 import click
 import numpy as np
@@ -90,11 +91,142 @@ def one_run(case, fs, alpha, periods, out, tag, as_json, verbose, checkpoint_eve
 
 
 
+def point_tag(case, fs):
+    """_a{a}_T{T} for an amplitude or period other than the case's forced_heave ones, so that a run
+    at another amplitude or period never takes the file of the case's own."""
+    fh = case.forced_heave
+    t = 2 * math.pi / fs.omega
+    return ((f"_a{fs.amplitude:g}" if not math.isclose(fs.amplitude, fh.amplitude, rel_tol=1e-9) else "")
+            + (f"_T{t:g}" if not math.isclose(t, fh.period, rel_tol=1e-9) else ""))
+
+
+def _run_point(case, fs, *, visc_alpha, b33_source, bem_at, periods, n_analysis, out, as_json, verbose,
+               checkpoint_every):
+    """One forced-heave point (one resolution, amplitude and period): its runs, analysis and files."""
+    a33_bem, b33_bem = bem_at.get(round(fs.omega, 12), (None, None))
+    d_dp = case.body.diameter / fs.dp
+    kind = ("axisymmetric (r, z)" if fs.axisymmetric else
+            f"{fs.dim}D {'quarter' if fs.quarter and fs.dim == 3 else ('half' if fs.quarter else 'full')}")
+    echo(f"{case.name}: a = {fs.amplitude:g} m, T = {2 * math.pi / fs.omega:.4g} s (KC {fs.kc:.3g}), {kind} tank, "
+         f"dp = {fs.dp:.4g} m (D/dp = {d_dp:.3g}), {fs.counts['total']} particles "
+         f"({fs.counts['fluid']} fluid, {fs.counts['body']} body); tank {'radius' if fs.axisymmetric else 'half-width'} "
+         f"{fs.half_width:.3g} m "
+         f"(wavelength {fs.wavelength:.3g} m), depth {fs.depth:.3g} m; body volume on the lattice "
+         f"{fs.body_volume:.4g} vs exact {fs.body_volume_exact:.4g} "
+         f"({100 * (fs.body_volume / fs.body_volume_exact - 1):+.1f} %)", as_json)
+    bad = {k: v for k, v in fs.offsets.items() if v > 0.25}
+    if bad:
+        what = " and ".join(f"its {k} {v:.2f} dp" for k, v in bad.items())
+        echo(f"  warning: the body is off the lattice: {what} from midway between lattice lines (0 is "
+             "aligned, 0.5 puts fluid on the surface; whole R/dp, (depth - draft)/dp and depth/dp align them): "
+             "A33, B33 and Cd carry that offset (docs/forced-heave.md, 'Resolution')", as_json)
+    if fs.cleared:
+        echo(f"  {fs.cleared} fluid lattice points on a flat face of the body left out (they would start among "
+             "the finer body's particles; docs/validation.md, 'Wall roughness')", as_json)
+    if fs.axisymmetric:
+        echo("  warning: the axisymmetric mode is experimental (docs/axisymmetric.md): checked on the "
+             "inviscid hemisphere (A33, B33 within 2 % of Capytaine at D/dp = 50) and on cylinder2, whose Cd "
+             "converged at order about 2 to 1.20 +- 0.05, with D/dp = 50 about 7 % above the limit "
+             "(the default tank's differs from the earlier tank's by 0.01 at D/dp = 50, 0.02 at 40, 0.04 at 30; cylinder1's, at KC 0.57, "
+             "moved by a third with the tank: not yet converged; docs/validation.md, 'Tank size'); particle areas drift "
+             "without --remesh; --d-over-dp-sweep estimates the discretisation error of your body's Cd; "
+             "cases/cylinder2_axi.toml's [forced_heave] runs D/dp = 50 in about a third of the steps, for bodies "
+             "whose Cd outweighs the radiation damping (docs/axisymmetric.md, 'A Cd in under an hour')", as_json)
+    back = geometry.return_times(fs, case.body.radius)
+    zone_wl = fs.damping_length / fs.wavelength
+    share = checks.radiation_share(case, fs, b33_bem)   # weighs both the short zone and a low c0
+    if zone_wl < 0.99 and back["zone"] < periods:
+        how = ("" if share is None else
+               f"; how far it moves Cd scales with B33 (BEM) over the drag's equivalent linear damping "
+               f"(4/3 pi) rho Cd_case A omega a, here {share:.2g}: with half a wavelength cylinder2's Cd (0.17) "
+               "moved by 0.01 to 0.04, cylinder1's (1.7) by a third")
+        echo(f"  warning: the damping zone is {zone_wl:.2g} wavelengths long: the part of the radiated wave it "
+             f"reflects is back at the body after {back['zone']:.1f} periods, within the {periods} simulated, and "
+             f"moves the analysed force{how}; "
+             "forced_heave.damping_wavelengths >= 1 is the default (docs/validation.md, 'Tank size')", as_json)
+    slow = checks.sound_speed_warning(case, fs)
+    if slow:
+        echo("  warning: " + slow, as_json)
+    radiating = checks.low_c0_radiation_warning(case, share)
+    if radiating:
+        echo("  warning: " + radiating, as_json)
+    tag = (f"axi_dodp{d_dp:.4g}" if fs.axisymmetric else f"{fs.dim}d_dodp{d_dp:.4g}_{'q' if fs.quarter else 'f'}")
+    if fs.body_refine != ForcedHeave.body_refine:   # a body lattice other than the default's
+        tag += f"_body{fs.body_refine}"
+    if fs.remesh:
+        tag += "_remesh"
+    point = point_tag(case, fs)
+    tag += point
+    main_tag = tag + ("_inviscid" if visc_alpha == 0 else f"_alpha{visc_alpha:g}")
+    series, snap, path = one_run(case, fs, visc_alpha, periods, out, main_tag, as_json, verbose,
+                                  checkpoint_every)
+    b33_for_cd = None
+    inv_series = None
+    if visc_alpha > 0:
+        if b33_source == "bem":
+            b33_for_cd = b33_bem
+        else:
+            inv_series, _, inv_path = one_run(case, fs, 0.0, periods, out, tag + "_inviscid", as_json, verbose,
+                                                  checkpoint_every)
+            fit_inv, co_inv = analyse_series(case, fs, inv_series, n_analysis, None)
+            b33_for_cd = co_inv.radiation_damping
+            if out:
+                output.write_run(case, fs, inv_series, None, co_inv, fit_inv,
+                           0.0, periods, n_analysis, None, out, tag + "_inviscid", as_json, a33_bem, b33_bem)
+    fit, co = analyse_series(case, fs, series, n_analysis, b33_for_cd)
+    row = {"case": case.name, "amplitude": fs.amplitude, "period": 2 * math.pi / fs.omega, "dp": fs.dp,
+           "point_tag": point,
+           "d_over_dp": d_dp, "dim": fs.dim_label, "quarter": fs.quarter,
+           "axisymmetric": fs.axisymmetric, "alpha": visc_alpha,
+           "added_mass": co.added_mass, "radiation_damping": co.radiation_damping,
+           "drag_coefficient": co.drag_coefficient, "b33_for_cd": b33_for_cd,
+           "b33_source": b33_source if visc_alpha > 0 else None,
+           "kc": fs.kc, "spread": co.spread,
+           "per_period": co.per_period, "particles": fs.counts["total"], "wall_time_s": series["wall_time"],
+           "steps": series["steps"], "periods": periods, "analysis_periods": n_analysis,
+           "particle_area_range": list(series["area_range"]),
+           "body_volume": fs.body_volume, "body_volume_exact": fs.body_volume_exact,
+           "tank": {"half_width": fs.half_width, "depth": fs.depth, "wavelength": fs.wavelength,
+                    "damping_length": fs.damping_length, "return_periods": back},
+           "lattice_offsets": fs.offsets, "fluid_left_out": fs.cleared, "wall_force": fs.settings.wall_force,
+           "body_refine": fs.body_refine, "remesh": fs.remesh,
+           "axis_alpha": fs.settings.axis_alpha if fs.axisymmetric else None,
+           "c0": fs.settings.c0, "delta": fs.settings.delta,
+           "alpha_applied": store.applied_alpha(case, visc_alpha),
+           "rings_split": series["split"], "rings_merged": series["merged"],
+           "particles_end": series["particles_end"],
+           "bem_added_mass": a33_bem, "bem_radiation_damping": b33_bem,
+           "published_cd": PUBLISHED_CD.get(case.name)}
+    if inv_series is not None:
+        row["inviscid"] = {"added_mass": co_inv.added_mass, "radiation_damping": co_inv.radiation_damping,
+                           "spread": co_inv.spread, "wall_time_s": inv_series["wall_time"]}
+    if out:
+        output.write_run(case, fs, series, snap, co, fit, visc_alpha, periods, n_analysis, row, out, main_tag, as_json,
+                   a33_bem, b33_bem)
+    if not as_json:
+        cd = "" if co.drag_coefficient is None else (
+            f", Cd = {co.drag_coefficient:.4g} +- {co.spread['drag_coefficient']:.2g} (B33 from {b33_source} "
+            f"= {b33_for_cd:.4g} N s/m)")
+        unit = "" if fs.three_dimensional_force else " per m"
+        click.echo(f"  A33 = {co.added_mass:.4g} +- {co.spread['added_mass']:.2g} kg{unit}, "
+                   f"B33 = {co.radiation_damping:.4g} +- {co.spread['radiation_damping']:.2g} N s/m{unit}{cd}, "
+                   f"KC = {row['kc']:.3g}; {series['wall_time']:.0f} s wall")
+        if a33_bem is not None:
+            click.echo(f"  BEM: A33 = {a33_bem:.4g} kg, B33 = {b33_bem:.4g} N s/m")
+    return row
+
+
 def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33_source, n_periods, boundary,
-            body_refine=None, remesh=None, checkpoint_every=None,
+            body_refine=None, remesh=None, checkpoint_every=None, amplitudes=None, forcing_periods=None,
             quarter, dim, dp_sweep, d_over_dp_sweep, bem_file, out, as_json, verbose):
     case = load_case(case_path)
     fh = case.forced_heave
+    for many, one, v in (("--amplitudes", "--amplitude", amplitude), ("--forcing-periods", "--period", period)):
+        if v is not None and (amplitudes if many == "--amplitudes" else forcing_periods) is not None:
+            raise InputError(f"{many} and {one}: give one of them, not both")
+    amps = _floats(amplitudes, "--amplitudes") if amplitudes is not None else [amplitude]
+    pers = _floats(forcing_periods, "--forcing-periods") if forcing_periods is not None else [period]
+    table = amplitudes is not None or forcing_periods is not None   # a Cd(KC) table study
     # the geometry: --dim / --axisymmetric, else the case's forced_heave.dim ("2", "3" or "axi")
     dim = fh.dim if dim is None else dim
     dim = dim if dim == "axi" else int(dim)
@@ -132,145 +264,89 @@ def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33
         b33_source = "inviscid" if dim == 2 else "bem"
     if dim == 2 and b33_source == "bem" and not inviscid:
         raise InputError("--b33 = bem: BEM coefficients are three-dimensional; a 2D section needs --b33 inviscid")
-    # validate every resolution before running any (nothing half-done on bad input)
+    if table and inviscid:
+        raise InputError("--amplitudes / --forcing-periods with --inviscid: a Cd(KC) table needs the viscous run")
+    # validate every point before running any (nothing half-done on bad input)
     setups = []
-    for kind, v in resolutions:
-        kw = {"dp": v} if kind == "dp" else {"d_over_dp": v}
-        setups.append(geometry.setup(case, dim=dim, quarter=quarter, amplitude=amplitude, period=period,
-                                   boundary=boundary, body_refine=body_refine, remesh=remesh, **kw))
-    b33_bem = a33_bem = None
-    coeffs = None
-    if dim != 2:   # 3D and axisymmetric: the whole body, as the BEM sees it
-        from ..bem import hydro
-        coeffs, _ = hydro.load_coefficients(case, bem_file)
-        try:
-            a33_bem, b33_bem, _fe = coeffs.at(np.array([setups[0].omega]))
-            a33_bem, b33_bem = float(a33_bem[0]), float(b33_bem[0])
-        except InputError:
-            if b33_source == "bem" and not inviscid:
-                raise
-    rows = []
-    for fs in setups:
-        d_dp = case.body.diameter / fs.dp
-        kind = ("axisymmetric (r, z)" if fs.axisymmetric else
-                f"{fs.dim}D {'quarter' if fs.quarter and fs.dim == 3 else ('half' if fs.quarter else 'full')}")
-        echo(f"{case.name}: {kind} tank, "
-             f"dp = {fs.dp:.4g} m (D/dp = {d_dp:.3g}), {fs.counts['total']} particles "
-             f"({fs.counts['fluid']} fluid, {fs.counts['body']} body); tank {'radius' if fs.axisymmetric else 'half-width'} "
-             f"{fs.half_width:.3g} m "
-             f"(wavelength {fs.wavelength:.3g} m), depth {fs.depth:.3g} m; body volume on the lattice "
-             f"{fs.body_volume:.4g} vs exact {fs.body_volume_exact:.4g} "
-             f"({100 * (fs.body_volume / fs.body_volume_exact - 1):+.1f} %)", as_json)
-        bad = {k: v for k, v in fs.offsets.items() if v > 0.25}
-        if bad:
-            what = " and ".join(f"its {k} {v:.2f} dp" for k, v in bad.items())
-            echo(f"  warning: the body is off the lattice: {what} from midway between lattice lines (0 is "
-                 "aligned, 0.5 puts fluid on the surface; whole R/dp, (depth - draft)/dp and depth/dp align them): "
-                 "A33, B33 and Cd carry that offset (docs/forced-heave.md, 'Resolution')", as_json)
-        if fs.cleared:
-            echo(f"  {fs.cleared} fluid lattice points on a flat face of the body left out (they would start among "
-                 "the finer body's particles; docs/validation.md, 'Wall roughness')", as_json)
-        if fs.axisymmetric:
-            echo("  warning: the axisymmetric mode is experimental (docs/axisymmetric.md): checked on the "
-                 "inviscid hemisphere (A33, B33 within 2 % of Capytaine at D/dp = 50) and on cylinder2, whose Cd "
-                 "converged at order about 2 to 1.20 +- 0.05, with D/dp = 50 about 7 % above the limit "
-                 "(the default tank's differs from the earlier tank's by 0.01 at D/dp = 50, 0.02 at 40, 0.04 at 30; cylinder1's, at KC 0.57, "
-                 "moved by a third with the tank: not yet converged; docs/validation.md, 'Tank size'); particle areas drift "
-                 "without --remesh; --d-over-dp-sweep estimates the discretisation error of your body's Cd; "
-                 "cases/cylinder2_axi.toml's [forced_heave] runs D/dp = 50 in about a third of the steps, for bodies "
-                 "whose Cd outweighs the radiation damping (docs/axisymmetric.md, 'A Cd in under an hour')", as_json)
-        back = geometry.return_times(fs, case.body.radius)
-        zone_wl = fs.damping_length / fs.wavelength
-        share = checks.radiation_share(case, fs, b33_bem)   # weighs both the short zone and a low c0
-        if zone_wl < 0.99 and back["zone"] < periods:
-            how = ("" if share is None else
-                   f"; how far it moves Cd scales with B33 (BEM) over the drag's equivalent linear damping "
-                   f"(4/3 pi) rho Cd_case A omega a, here {share:.2g}: with half a wavelength cylinder2's Cd (0.17) "
-                   "moved by 0.01 to 0.04, cylinder1's (1.7) by a third")
-            echo(f"  warning: the damping zone is {zone_wl:.2g} wavelengths long: the part of the radiated wave it "
-                 f"reflects is back at the body after {back['zone']:.1f} periods, within the {periods} simulated, and "
-                 f"moves the analysed force{how}; "
-                 "forced_heave.damping_wavelengths >= 1 is the default (docs/validation.md, 'Tank size')", as_json)
-        slow = checks.sound_speed_warning(case, fs)
-        if slow:
-            echo("  warning: " + slow, as_json)
-        radiating = checks.low_c0_radiation_warning(case, share)
-        if radiating:
-            echo("  warning: " + radiating, as_json)
-        tag = (f"axi_dodp{d_dp:.4g}" if fs.axisymmetric else f"{fs.dim}d_dodp{d_dp:.4g}_{'q' if fs.quarter else 'f'}")
-        if fs.body_refine != ForcedHeave.body_refine:   # a body lattice other than the default's
-            tag += f"_body{fs.body_refine}"
-        if fs.remesh:
-            tag += "_remesh"
-        main_tag = tag + ("_inviscid" if visc_alpha == 0 else f"_alpha{visc_alpha:g}")
-        series, snap, path = one_run(case, fs, visc_alpha, periods, out, main_tag, as_json, verbose,
-                                      checkpoint_every)
-        b33_for_cd = None
-        inv_series = None
-        if visc_alpha > 0:
-            if b33_source == "bem":
-                b33_for_cd = b33_bem
-            else:
-                inv_series, _, inv_path = one_run(case, fs, 0.0, periods, out, tag + "_inviscid", as_json, verbose,
-                                                      checkpoint_every)
-                fit_inv, co_inv = analyse_series(case, fs, inv_series, n_analysis, None)
-                b33_for_cd = co_inv.radiation_damping
-                if out:
-                    output.write_run(case, fs, inv_series, None, co_inv, fit_inv,
-                               0.0, periods, n_analysis, None, out, tag + "_inviscid", as_json, a33_bem, b33_bem)
-        fit, co = analyse_series(case, fs, series, n_analysis, b33_for_cd)
-        row = {"case": case.name, "amplitude": fs.amplitude, "period": 2 * math.pi / fs.omega, "dp": fs.dp,
-               "d_over_dp": d_dp, "dim": fs.dim_label, "quarter": fs.quarter,
-               "axisymmetric": fs.axisymmetric, "alpha": visc_alpha,
-               "added_mass": co.added_mass, "radiation_damping": co.radiation_damping,
-               "drag_coefficient": co.drag_coefficient, "b33_for_cd": b33_for_cd,
-               "b33_source": b33_source if visc_alpha > 0 else None,
-               "kc": fs.kc, "spread": co.spread,
-               "per_period": co.per_period, "particles": fs.counts["total"], "wall_time_s": series["wall_time"],
-               "steps": series["steps"], "periods": periods, "analysis_periods": n_analysis,
-               "particle_area_range": list(series["area_range"]),
-               "body_volume": fs.body_volume, "body_volume_exact": fs.body_volume_exact,
-               "tank": {"half_width": fs.half_width, "depth": fs.depth, "wavelength": fs.wavelength,
-                        "damping_length": fs.damping_length, "return_periods": back},
-               "lattice_offsets": fs.offsets, "fluid_left_out": fs.cleared, "wall_force": fs.settings.wall_force,
-               "body_refine": fs.body_refine, "remesh": fs.remesh,
-               "axis_alpha": fs.settings.axis_alpha if fs.axisymmetric else None,
-               "c0": fs.settings.c0, "delta": fs.settings.delta,
-               "alpha_applied": store.applied_alpha(case, visc_alpha),
-               "rings_split": series["split"], "rings_merged": series["merged"],
-               "particles_end": series["particles_end"],
-               "bem_added_mass": a33_bem, "bem_radiation_damping": b33_bem,
-               "published_cd": PUBLISHED_CD.get(case.name)}
-        if inv_series is not None:
-            row["inviscid"] = {"added_mass": co_inv.added_mass, "radiation_damping": co_inv.radiation_damping,
-                               "spread": co_inv.spread, "wall_time_s": inv_series["wall_time"]}
-        if out:
-            output.write_run(case, fs, series, snap, co, fit, visc_alpha, periods, n_analysis, row, out, main_tag, as_json,
-                       a33_bem, b33_bem)
-        rows.append(row)
-        if not as_json:
-            cd = "" if co.drag_coefficient is None else (
-                f", Cd = {co.drag_coefficient:.4g} +- {co.spread['drag_coefficient']:.2g} (B33 from {b33_source} "
-                f"= {b33_for_cd:.4g} N s/m)")
-            unit = "" if fs.three_dimensional_force else " per m"
-            click.echo(f"  A33 = {co.added_mass:.4g} +- {co.spread['added_mass']:.2g} kg{unit}, "
-                       f"B33 = {co.radiation_damping:.4g} +- {co.spread['radiation_damping']:.2g} N s/m{unit}{cd}, "
-                       f"KC = {row['kc']:.3g}; {series['wall_time']:.0f} s wall")
-            if a33_bem is not None:
-                click.echo(f"  BEM: A33 = {a33_bem:.4g} kg, B33 = {b33_bem:.4g} N s/m")
-    extrapolation = output.richardson_lines(rows, case.body.diameter, "" if setups[0].three_dimensional_force else " per m", as_json)
-    if out and len(rows) > 1:
-        from .. import plots
-        fig = plots.convergence_figure(rows, {"added_mass": a33_bem, "radiation_damping": b33_bem,
-                                              "drag_coefficient": PUBLISHED_CD.get(case.name)},
-                                       {k: v["extrapolated"] for k, v in (extrapolation or {}).items()})
-        p = out / f"{case.name}_fh_convergence.png"
-        io.save_figure(fig, p)
-        plots.close(fig)
-        io.write_json(out / f"{case.name}_fh_convergence.json",
-                      {"runs": rows, **({"richardson": extrapolation} if extrapolation else {})})
-        echo(f"wrote {p}", as_json)
-        echo(f"wrote {out / f'{case.name}_fh_convergence.json'}", as_json)
+    for a in amps:
+        for t in pers:
+            for kind, v in resolutions:
+                kw = {"dp": v} if kind == "dp" else {"d_over_dp": v}
+                setups.append(geometry.setup(case, dim=dim, quarter=quarter, amplitude=a, period=t,
+                                             boundary=boundary, body_refine=body_refine, remesh=remesh, **kw))
+    bem_at = _bem_at(case, setups, dim, bem_file, needed=b33_source == "bem" and not inviscid)
+    rows = [_run_point(case, fs, visc_alpha=visc_alpha, b33_source=b33_source, bem_at=bem_at, periods=periods,
+                       n_analysis=n_analysis, out=out, as_json=as_json, verbose=verbose,
+                       checkpoint_every=checkpoint_every) for fs in setups]
+    per = "" if setups[0].three_dimensional_force else " per m"
+    groups = {}
+    for r in rows:   # one resolution ladder per amplitude and period
+        groups.setdefault((r["amplitude"], r["period"]), []).append(r)
+    ladders = {}
+    for (a, t), grp in groups.items():
+        if len(groups) > 1 and len(grp) > 1:
+            echo(f"{case.name}: a = {a:g} m, T = {t:g} s:", as_json)
+        ladders[(a, t)] = output.richardson_lines(grp, case.body.diameter, per, as_json)
+        if out and len(grp) > 1:
+            _write_ladder(case, grp, ladders[(a, t)], bem_at, out, "" if len(groups) == 1 else grp[0]["point_tag"],
+                          as_json)
+    drag_table = None
+    if table:
+        from . import dragtable
+        drag_table = dragtable.report(case, groups, ladders, out, as_json, command_line=_command_line(
+            amplitudes, forcing_periods, resolutions, dim), case_dir=os.path.dirname(os.path.abspath(case_path)))
     if as_json:
-        click.echo(json.dumps(io.to_jsonable(rows[0] if len(rows) == 1 else
-                                             {"runs": rows, **({"richardson": extrapolation} if extrapolation else {})})))
+        if len(rows) == 1 and not table:
+            doc = rows[0]
+        else:
+            doc = {"runs": rows}
+            rich = ladders[next(iter(ladders))] if len(ladders) == 1 else None
+            if rich:
+                doc["richardson"] = rich
+            if drag_table is not None:
+                doc["drag_table"] = drag_table
+        click.echo(json.dumps(io.to_jsonable(doc)))
+
+
+def _bem_at(case, setups, dim, bem_file, needed):
+    """BEM A33 and B33 at each forcing frequency of the study ({round(omega, 12): (A33, B33)}); empty in 2D."""
+    if dim == 2:   # the BEM is 3D: a 2D section has no BEM reference
+        return {}
+    from ..bem import hydro
+    coeffs, _ = hydro.load_coefficients(case, bem_file)
+    out = {}
+    for w in sorted({round(fs.omega, 12) for fs in setups}):
+        try:
+            a33, b33, _fe = coeffs.at(np.array([w]))
+        except InputError:
+            if needed:
+                raise
+            continue
+        out[w] = (float(a33[0]), float(b33[0]))
+    return out
+
+
+def _write_ladder(case, rows, extrapolation, bem_at, out, suffix, as_json):
+    """The convergence figure and JSON of one resolution ladder."""
+    from .. import plots
+    a33_bem, b33_bem = bem_at.get(round(2 * math.pi / rows[0]["period"], 12), (None, None))
+    fig = plots.convergence_figure(rows, {"added_mass": a33_bem, "radiation_damping": b33_bem,
+                                          "drag_coefficient": PUBLISHED_CD.get(case.name)},
+                                   {k: v["extrapolated"] for k, v in (extrapolation or {}).items()})
+    p = out / f"{case.name}_fh{suffix}_convergence.png"
+    io.save_figure(fig, p)
+    plots.close(fig)
+    io.write_json(p.with_suffix(".json"), {"runs": rows, **({"richardson": extrapolation} if extrapolation else {})})
+    echo(f"wrote {p}", as_json)
+    echo(f"wrote {p.with_suffix('.json')}", as_json)
+
+
+def _command_line(amplitudes, forcing_periods, resolutions, dim):
+    """The study's options, for the table file's header."""
+    parts = [f"--dim {dim}"]
+    if amplitudes:
+        parts.append(f"--amplitudes {amplitudes}")
+    if forcing_periods:
+        parts.append(f"--forcing-periods {forcing_periods}")
+    parts.append(", ".join(f"{k.replace('_', '/')} {v:g}" for k, v in resolutions))
+    return " ".join(parts)
