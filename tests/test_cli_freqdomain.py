@@ -108,7 +108,10 @@ def test_timeseries_writes_files(case_file, tmp_path):
 
 @pytest.mark.parametrize("args,match", [
     (["power-sweep", "{case}", "--range", "5:1:3"], "--range = '5:1:3': STOP must be > START"),
-    (["power-sweep", "{case}", "--height", "-1"], "--height = -1: must be > 0"),
+    (["power-sweep", "{case}", "--height", "-1"], "--height = -1: must be a finite number > 0"),
+    (["power-sweep", "{case}", "--height", "inf"], "--height = inf: must be a finite number > 0"),
+    (["timeseries", "{case}", "--b-pto", "nan"], "--b-pto = nan: must be a finite number >= 0"),
+    (["rao", "{case}", "--cd", "inf"], "--cd = 'inf': must be a finite number >= 0"),
     (["rao", "{case}", "--periods", "0.1:9:5"], "outside the BEM band"),
     (["rao", "{bad}"], "body.diameter = -0.3: must be > 0"),
     (["rao", "/no/such.toml"], "no such case file"),

@@ -81,11 +81,11 @@ def rao(case, height, cd, periods, b_pto, methods, bem_file, out, as_json, verbo
     from ..cases import parse_range
     c = _load(case)
     h = c.waves.height if height is None else height
-    if not h > 0:
-        raise InputError(f"--height = {h:g}: must be > 0 [m]")
+    if not (np.isfinite(h) and h > 0):
+        raise InputError(f"--height = {h:g}: must be a finite number > 0 [m]")
     b = c.pto.damping if b_pto is None else b_pto
-    if b < 0:
-        raise InputError(f"--b-pto = {b:g}: must be >= 0 [N s/m]")
+    if not (np.isfinite(b) and b >= 0):
+        raise InputError(f"--b-pto = {b:g}: must be a finite number >= 0 [N s/m]")
     if periods:
         t0, t1, n = parse_range(periods, "--periods", unit="s", positive=True)
     else:
@@ -157,10 +157,10 @@ def power_sweep(case, height, period, pto, cd, rng, methods, bem_file, out, as_j
     c = _load(case)
     h = c.waves.height if height is None else height
     t = c.waves.period if period is None else period
-    if not h > 0:
-        raise InputError(f"--height = {h:g}: must be > 0 [m]")
-    if not t > 0:
-        raise InputError(f"--period = {t:g}: must be > 0 [s]")
+    if not (np.isfinite(h) and h > 0):
+        raise InputError(f"--height = {h:g}: must be a finite number > 0 [m]")
+    if not (np.isfinite(t) and t > 0):
+        raise InputError(f"--period = {t:g}: must be a finite number > 0 [s]")
     kind = pto or c.pto.kind
     unit = "N s/m" if kind == "linear" else "N"
     if rng:
@@ -245,10 +245,10 @@ def timeseries(case, height, period, pto, b_pto, cd, n_periods, bem_file, out, a
     table, cdv = sweeps.parse_cd(c, cd)
     cdv = c.body.drag_coefficient if cdv is None else cdv
     for name, val, lo in (("--height", h, 0.0), ("--period", t, 0.0)):
-        if not val > lo:
-            raise InputError(f"{name} = {val:g}: must be > 0")
-    if b < 0:
-        raise InputError(f"--b-pto = {b:g}: must be >= 0")
+        if not (np.isfinite(val) and val > lo):
+            raise InputError(f"{name} = {val:g}: must be a finite number > 0")
+    if not (np.isfinite(b) and b >= 0):
+        raise InputError(f"--b-pto = {b:g}: must be a finite number >= 0")
     if n_periods is not None and n_periods <= c.time_domain.ramp_periods + 2:
         raise InputError(f"--periods = {n_periods}: must exceed time_domain.ramp_periods + 2 = "
                          f"{c.time_domain.ramp_periods + 2}")
@@ -259,16 +259,8 @@ def timeseries(case, height, period, pto, b_pto, cd, n_periods, bem_file, out, a
     fd_model = cdv
     if table is not None:   # Cd from the table at each model's own KC ([DC-2])
         fd_model = table
-        hy = sweeps.hydro_at(c, coeffs, np.array([w]), h, table)
-        sol = fd.solve_drag(hy, b) if kind == "linear" else fd.solve_coulomb(hy, b)
-        runs, cds, kcs, it, ok = td.table_runs(c, coeffs, w, h, table, kind, np.array([float(b)]), sol.cd)
-        cdv = float(cds[0])
-        drag_info = {"drag_model": "table", "cd_fd": float(sol.cd[0]), "kc_fd": float(sol.kc[0]),
-                     "cd_td": cdv, "kc_td": float(kcs[0]), "td_iterations": it, "td_converged": ok}
-        for line in sweeps.drag_warnings([{"method": "fd", "drag_model": "table", "_table": table, "kc": sol.kc,
-                                           "several_solutions": np.flatnonzero(sol.solutions > 1).tolist()},
-                                          {"method": "td", "drag_model": "table", "_table": table, "kc": kcs,
-                                           "td_converged": ok, "td_iterations": it}], [b], "PTO setting"):
+        cdv, drag_info, lines = sweeps.table_point(c, coeffs, w, h, table, kind, b)
+        for line in lines:
             click.echo(f"warning: {line}", err=True)
     ts = td.simulate(c, coeffs, w, h, cdv, pto=kind, setting=b, periods=n_periods)
     models = []

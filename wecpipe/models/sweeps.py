@@ -112,6 +112,22 @@ def drag_warnings(curves, settings, what):
     return lines
 
 
+def table_point(case, coeffs, omega, height, table, pto, setting):
+    """One wave and PTO setting with a Cd(KC) table: the frequency domain's Cd and KC, the time
+    domain's Cd at its own steady KC, and the warnings. Returns (Cd for the time domain, info, lines)."""
+    from . import timedomain as td
+    hy = hydro_at(case, coeffs, np.array([omega]), height, table)
+    sol = fd.solve_drag(hy, setting) if pto == "linear" else fd.solve_coulomb(hy, setting)
+    _, cds, kcs, it, ok = td.table_runs(case, coeffs, omega, height, table, pto, np.array([float(setting)]), sol.cd)
+    info = {"drag_model": "table", "cd_fd": float(sol.cd[0]), "kc_fd": float(sol.kc[0]), "cd_td": float(cds[0]),
+            "kc_td": float(kcs[0]), "td_iterations": it, "td_converged": ok}
+    curves = [{"method": "fd", "drag_model": "table", "_table": table, "kc": sol.kc,
+               "several_solutions": np.flatnonzero(sol.solutions > 1).tolist()},
+              {"method": "td", "drag_model": "table", "_table": table, "kc": kcs, "td_converged": ok,
+               "td_iterations": it}]
+    return float(cds[0]), info, drag_warnings(curves, [setting], "PTO setting")
+
+
 def _td_table(case, coeffs, omega, height, table, pto, settings, sol_fd):
     from . import timedomain as td
     runs, cd, kc, it, ok = td.table_runs(case, coeffs, omega, height, table, pto, settings, sol_fd.cd)
