@@ -114,6 +114,24 @@ def forced_heave(case, amplitude, period, dp, d_over_dp, alpha, inviscid, b33_so
                   as_json=as_json, verbose=verbose)
 
 
+def body_options(prefix, per, mass_default):
+    """The floating body's PTO and mass options (decay, waves --body): the terms of cpp/body/pto.hpp."""
+    def text(t):
+        return prefix + t if prefix else t[0].upper() + t[1:]
+    opts = [click.option("--b-pto", type=float, default=0.0, show_default=True,
+                         help=text(f"linear PTO damping [N s/m{per}].")),
+            click.option("--coulomb", type=float, default=0.0, show_default=True,
+                         help=text(f"Coulomb PTO friction force [N{per}].")),
+            click.option("--spring", type=float, default=0.0, show_default=True, help=text(f"PTO spring [N/m{per}].")),
+            click.option("--mass", type=float, default=None, help=text(f"body mass [kg{per}] (default: {mass_default})."))]
+
+    def wrap(f):
+        for o in reversed(opts):
+            f = o(f)
+        return f
+    return wrap
+
+
 @cli.command()
 @case_argument
 @click.option("--dim", type=click.Choice(["2", "3", "axi"]), default=None,
@@ -124,10 +142,7 @@ def forced_heave(case, amplitude, period, dp, d_over_dp, alpha, inviscid, b33_so
 @click.option("--d-over-dp", type=float, default=None, help="Resolution D/dp (default: case forced_heave.d_over_dp).")
 @click.option("--periods", "n_periods", type=int, default=6, show_default=True,
               help="Natural periods simulated after the release.")
-@click.option("--b-pto", type=float, default=0.0, show_default=True, help="Linear PTO damping [N s/m].")
-@click.option("--coulomb", type=float, default=0.0, show_default=True, help="Coulomb PTO friction force [N].")
-@click.option("--spring", type=float, default=0.0, show_default=True, help="PTO spring [N/m].")
-@click.option("--mass", type=float, default=None, help="Body mass [kg] (default: case body.mass).")
+@body_options("", "", "case body.mass")
 @click.option("--hold", type=float, default=None,
               help="Seconds the body is held at its offset while the water settles (default: a quarter period).")
 @click.option("--bem/--no-bem", "use_bem", default=True, show_default=True,
@@ -160,10 +175,7 @@ def decay(case, dim, offset, dp, d_over_dp, n_periods, b_pto, coulomb, spring, m
 @click.option("--checkpoint-every", type=float, default=None, metavar="SECONDS",
               help="Wall time between checkpoints of the run, with --out (default 600).")
 @click.option("--body", is_flag=True, help="Also run the flume with the case's body floating in heave (its 2D section).")
-@click.option("--b-pto", type=float, default=0.0, show_default=True, help="With --body: linear PTO damping [N s/m per m].")
-@click.option("--coulomb", type=float, default=0.0, show_default=True, help="With --body: Coulomb PTO friction [N per m].")
-@click.option("--spring", type=float, default=0.0, show_default=True, help="With --body: PTO spring [N/m per m].")
-@click.option("--mass", type=float, default=None, help="With --body: mass [kg per m] (default: the displaced mass of the section).")
+@body_options("With --body: ", " per m", "the displaced mass of the section")
 @click.option("-q", "--quiet", is_flag=True, help="No progress line.")
 @output_options
 def waves(case, height, period, dp, h_over_dp, n_periods, checkpoint_every, body, b_pto, coulomb, spring, mass, quiet,

@@ -65,7 +65,7 @@ class ForcedHeaveSetup:
     # see lattice_offsets()
     offsets: dict = field(default_factory=dict)
     body_refine: int = 1          # the body's lattice spacing is dp / body_refine
-    cleared: int = 0              # fluid lattice points left out on flat faces (_clear_of_flat_faces)
+    cleared: int = 0              # fluid lattice points left out on flat faces (clear_of_flat_faces)
     remesh: bool = False          # axisymmetric: split and merge fluid rings during the run (remesh.py)
 
     @property
@@ -88,7 +88,7 @@ class ForcedHeaveSetup:
         return self.geometry != "2d"
 
 
-def _inside_body(pts, shape, dim, r, draft, top):
+def inside_body(pts, shape, dim, r, draft, top):
     """Solid body: cylinder (2D: rectangle) or sphere (2D: circle) about the z axis."""
     rad = np.abs(pts[:, 0]) if dim == 2 else np.hypot(pts[:, 0], pts[:, 1])
     if shape == "cylinder":
@@ -96,7 +96,7 @@ def _inside_body(pts, shape, dim, r, draft, top):
     return np.sqrt(rad ** 2 + pts[:, 2] ** 2) < r
 
 
-def _clear_of_flat_faces(water, shape, dim, r, draft, top, dp):
+def clear_of_flat_faces(water, shape, dim, r, draft, top, dp):
     """Mask of the fluid lattice points that are not within dp/4 outside a flat face of the
     body in the section plane: the cylinder's bottom, and its side in 2D and axisymmetric runs
     (in 3D the side is curved in plan). Used with a body on a finer lattice (body_refine > 1).
@@ -161,7 +161,7 @@ def body_shell(solid, blo, bhi, shape, dim, r, draft, top, dp, shell, refine):
     fine = solid
     if refine > 1:
         fine = sph.lattice(blo, bhi, dp / refine, dim)
-        fine = fine[_inside_body(fine, shape, dim, r, draft, top)]
+        fine = fine[inside_body(fine, shape, dim, r, draft, top)]
     dist, ghost = _surface_distance_and_ghost(fine, shape, dim, r, draft, top, shell)
     keep = dist < shell
     return fine[keep], ghost[keep]
@@ -183,7 +183,7 @@ def setup(case: Case, *, dp=None, d_over_dp=None, dim=3, quarter=True, amplitude
     offset: the body built raised by this much [m] above its draft, the fluid filling the rest
     of the tank (a free decay's start); a whole number of dp keeps the lattice alignment.
     clear_faces: leave out the fluid points within dp/4 outside the body's flat faces
-    (_clear_of_flat_faces; None: with body_refine > 1 only).
+    (clear_of_flat_faces; None: with body_refine > 1 only).
     """
     b, fh = case.body, case.forced_heave
     geometry = {3: "3d", 2: "2d", "3": "3d", "2": "2d", "axi": "axi"}.get(dim)
@@ -259,7 +259,7 @@ def setup(case: Case, *, dp=None, d_over_dp=None, dim=3, quarter=True, amplitude
     blo = snap(solid_lo)
     bhi = [blo[i] + math.ceil((solid_hi[i] - blo[i]) / dp) * dp if not (dim == 2 and i == 1) else 0.0 for i in range(3)]
     body_box = sph.lattice(blo, bhi, dp, dim)
-    inside = _inside_body(body_box, b.shape, dim, r, draft, top_body)
+    inside = inside_body(body_box, b.shape, dim, r, draft, top_body)
     solid = body_box[inside]   # the body on the fluid's lattice: its measures below
     refine = fh.body_refine if body_refine is None else body_refine
     if isinstance(refine, bool) or int(refine) != refine or not 1 <= refine <= 4:
@@ -272,15 +272,15 @@ def setup(case: Case, *, dp=None, d_over_dp=None, dim=3, quarter=True, amplitude
     # reaches into the true shape, its nearest body particles start closer than dp (the circle:
     # up to 4 g of start-up push on the first fluid row at dp/2, measured; a flat face midway
     # between lattice lines has none): the first steps of the ramp push it out. Fluid points
-    # on a flat face are left out (_clear_of_flat_faces).
+    # on a flat face are left out (clear_of_flat_faces).
     body_pts, body_ghost = body_shell(solid, blo, bhi, b.shape, dim, r, draft, top_body, dp, shell, refine)
     body_pts = body_pts + np.array([0.0, 0.0, offset])
     lifted = water - np.array([0.0, 0.0, offset])   # the water lattice seen from the raised body
-    wet = ~_inside_body(lifted, b.shape, dim, r, draft, top_body)
+    wet = ~inside_body(lifted, b.shape, dim, r, draft, top_body)
     water, lifted = water[wet], lifted[wet]
     cleared = 0
     if refine > 1 if clear_faces is None else clear_faces:
-        clear = _clear_of_flat_faces(lifted, b.shape, dim, r, draft, top_body, dp)
+        clear = clear_of_flat_faces(lifted, b.shape, dim, r, draft, top_body, dp)
         cleared = int(np.sum(~clear))
         water = water[clear]
     walls = sph.box_walls(lo, hi, dp, dim, layers)

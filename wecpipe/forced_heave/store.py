@@ -72,7 +72,7 @@ def run_key(case, fs, alpha, periods):
     # the case hash covers the case's settings (forced_heave.wall_force among them), with the
     # body lattice the run uses (--body-refine or the case's): at dp it drops out of the hash,
     # so runs from before body_refine keep their keys. A set-up that leaves out fluid rows on a
-    # flat face (geometry._clear_of_flat_faces, added later) adds their number, so a stored run or
+    # flat face (geometry.clear_of_flat_faces, added later) adds their number, so a stored run or
     # checkpoint of the earlier set-up is not taken for it; every other key stays as it was.
     # (and, the same way, the ring splitting and merging it uses: off drops out of the hash)
     ran = dataclasses.replace(case, forced_heave=dataclasses.replace(case.forced_heave, body_refine=fs.body_refine,

@@ -139,13 +139,13 @@ def _place_body(case, water, x_body, lam, dp, layers, top):
                         f"radius must be below {0.25 * lam - 2 * dp:.3g} m")
     top_body = min(top - 2 * dp, max(3 * dp, 0.5 * draft)) if b.shape == "cylinder" else r
     local = water - np.array([x_body, 0.0, 0.0])
-    keep = ~geometry._inside_body(local, b.shape, 2, r, draft, top_body)
-    keep &= geometry._clear_of_flat_faces(local, b.shape, 2, r, draft, top_body, dp)
+    keep = ~geometry.inside_body(local, b.shape, 2, r, draft, top_body)
+    keep &= geometry.clear_of_flat_faces(local, b.shape, 2, r, draft, top_body, dp)
     depth = -float(np.min(water[:, 2])) + 0.5 * dp
     blo = [math.floor(-(r + dp) / dp) * dp, 0.0, math.floor((-draft - dp + depth) / dp) * dp - depth]
     bhi = [blo[0] + math.ceil((2 * (r + dp)) / dp) * dp, 0.0, blo[2] + math.ceil((top_body + dp - blo[2]) / dp) * dp]
     box = sph.lattice(blo, bhi, dp, 2)
-    solid = box[geometry._inside_body(box, b.shape, 2, r, draft, top_body)]
+    solid = box[geometry.inside_body(box, b.shape, 2, r, draft, top_body)]
     pts, ghost = geometry.body_shell(solid, blo, bhi, b.shape, 2, r, draft, top_body, dp, layers * dp, 1)
     return water[keep], (pts + np.array([x_body, 0.0, 0.0]), sph.MOVING, 1, ghost)
 
