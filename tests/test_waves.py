@@ -155,6 +155,56 @@ def test_standing_wave_keeps_its_height_and_period_at_the_tank_numerics():
     assert np.mean(np.diff(tz)) == pytest.approx(period, rel=0.02)
 
 
+def test_active_absorption_takes_a_standing_wave_out_through_the_paddle():
+    # A standing wave (depth 0.1 m, lambda 0.4 m, kd 1.6, 10 dp over the depth) between a wall and
+    # a piston that reads the surface half a wavelength out and moves to absorb what comes in
+    # [WV-2], with no wave to make. Half of the standing wave runs at the paddle and is taken out
+    # within a period; the other half reflects off the wall and is taken out one crossing later,
+    # about 2 lambda / c_g = 3.3 periods from the start. Measured: the surface's largest elevation
+    # in the fifth period is 0.07 of the start's. A fixed wall keeps 0.85 to 1.1 of it
+    # (test_standing_wave_keeps_its_height_and_period_at_the_tank_numerics); bound: below 0.25.
+    from wecpipe import sph
+    from wecpipe.waves import absorption
+    d, lam, a, g = 0.1, 0.4, 0.005, 9.81
+    k = 2 * math.pi / lam
+    w = math.sqrt(g * k * math.tanh(k * d))
+    dp, coefh, top = d / 10, 2.0, 0.05
+    layers = sph.wall_layers(dp, 2, coefh)
+    back = (layers + 2) * dp
+    water = sph.lattice((0, 0, -d), (lam, 0, 0), dp, 2)
+    walls = sph.box_walls((-back, 0, -d), (lam, 0, top), dp, 2, layers)
+    paddle = sph.lattice((-layers * dp, 0.0, -d), (0.0, 0.0, top), dp, 2)
+    ghost = np.zeros_like(paddle)
+    ghost[:, 0] = -2 * paddle[:, 0]
+    st = sph.SolverSettings(dim=2, dp=dp, c0=15 * math.sqrt(g * d), coefh=coefh, alpha=0.0, boundary="mdbc",
+                            lo=(-back, 0, -d), hi=(lam, 0, top))
+    ps = sph.assemble([(water, sph.FLUID, -1),
+                       (walls, sph.WALL, -1, sph.box_wall_ghosts(walls, (-back, 0, -d), (lam, 0, top), 2)),
+                       (paddle, sph.MOVING, 0, ghost)], dp, 2, 1000.0, g, st.eos_b, 0.0)
+    x, z, f = ps.pos[:, 0], ps.pos[:, 2], ps.kind == sph.FLUID
+    ps.vel[f, 0] = -a * w * np.cosh(k * (z[f] + d)) / np.sinh(k * d) * np.sin(k * x[f])
+    ps.vel[f, 2] = a * w * np.sinh(k * (z[f] + d)) / np.sinh(k * d) * np.cos(k * x[f])
+    sim = sph.make_simulation(st, ps)
+    x_g = absorption.gauge_position(lam)
+    ab = absorption.Absorber(omega=w, k=k, depth=d, x_gauge=x_g)
+    ab.update(sim, 0.0, 0.0)
+    xs = np.linspace(dp, lam - dp, 41)
+    t, peak = [], []
+
+    def sample(s):
+        eta = np.asarray(s.surface_elevation(np.r_[x_g, xs], 0 * np.r_[x_g, xs], -d + 0.25 * dp, top - dp))
+        ab.update(s, s.time, float(eta[0]))
+        t.append(s.time)
+        peak.append(np.max(np.abs(eta[1:] - np.mean(eta[1:]))))
+    period = 2 * math.pi / w
+    sph.run(sim, 5 * period, every=period / 40, callback=sample)
+    t, peak = np.asarray(t), np.asarray(peak)
+    assert np.max(peak[t < period]) > 0.8 * a          # the wave was there
+    assert np.max(peak[t >= 4 * period]) < 0.25 * a
+    # the paddle's drift term keeps it near its place: within a tenth of the wave's amplitude
+    assert abs(ab.x_c) < 0.1 * a / theory.biesel_ratio(k, d) * 2
+
+
 BODY_FLUME = """
 name = "flume_body"
 [body]

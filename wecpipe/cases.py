@@ -94,7 +94,8 @@ class Bem:
 class Waves:
     """Regular waves: height [m], period [s]; RAO period range [s]; the SPH wave tank's
     numerics: sph_coefh (h = sph_coefh sqrt(2) dp) and sph_alpha (artificial viscosity), chosen
-    for low wave damping along the tank (docs/waves.md, "Numerics")."""
+    for low wave damping along the tank (docs/waves.md, "Numerics"); absorption: the paddle's
+    active absorption [WV-2] (default on)."""
     height: float
     period: float
     rao_period_start: float
@@ -102,6 +103,7 @@ class Waves:
     rao_n: int
     sph_coefh: float = 2.0
     sph_alpha: float = 0.0
+    absorption: bool = True
 
 
 @dataclass(frozen=True)
@@ -122,7 +124,8 @@ _ADDED_FIELDS = {("forced_heave", "wall_force"): "pair", ("forced_heave", "body_
                  # viscous run at the default); forced_heave.store.run_key marks the runs it does change
                  ("forced_heave", "axi_axis_alpha"): 0.01,
                  ("forced_heave", "dissipation_coefsound"): 0.0,
-                 ("waves", "sph_coefh"): 2.0, ("waves", "sph_alpha"): 0.0}   # see Case.hash
+                 ("waves", "sph_coefh"): 2.0, ("waves", "sph_alpha"): 0.0,
+                 ("waves", "absorption"): True}   # see Case.hash; the waves run key carries absorption
 
 
 @dataclass(frozen=True)
@@ -402,8 +405,9 @@ def parse_case(text: str, fname: str = "<case>", base_dir=None) -> Case:
     # h/dp from 1.41 to 3.5 (docs/waves.md, "Numerics": at 1.0 a wave decays 10-20 % a wavelength)
     wave_coefh = s.number("sph_coefh", 2.0, ge=1.0, le=2.5)
     wave_alpha = s.number("sph_alpha", 0.0, ge=0, le=1)
+    absorption = s.boolean("absorption", True)
     s.finish()
-    waves = Waves(height, period, rs, re_, rn, wave_coefh, wave_alpha)
+    waves = Waves(height, period, rs, re_, rn, wave_coefh, wave_alpha, absorption)
 
     # [pto]
     s = _Section(fname, "pto", raw.get("pto"))
@@ -504,6 +508,9 @@ def load_case(path: str | Path) -> Case:
     return parse_case(text, p.name, p.parent)
 
 
+MAX_POINTS = 100000   # points of a START:STOP:N range (as the case's rao_n and pto.n)
+
+
 def parse_range(text: str, option: str, *, unit: str = "", positive: bool = False):
     """Parse "START:STOP:N" into (start, stop, n); errors name the option."""
     parts = str(text).split(":")
@@ -516,8 +523,8 @@ def parse_range(text: str, option: str, *, unit: str = "", positive: bool = Fals
     u = f" [{unit}]" if unit else ""
     if not (math.isfinite(a) and math.isfinite(b)):
         raise CaseError(f"{option} = {text!r}: START and STOP must be finite{u}")
-    if n < 2:
-        raise CaseError(f"{option} = {text!r}: N must be >= 2")
+    if not 2 <= n <= MAX_POINTS:
+        raise CaseError(f"{option} = {text!r}: N must be from 2 to {MAX_POINTS}")
     if b <= a:
         raise CaseError(f"{option} = {text!r}: STOP must be > START{u}")
     if (positive and a <= 0) or a < 0:

@@ -80,9 +80,18 @@ def case_argument(f):
     return click.argument("case", type=click.Path(dir_okay=False, path_type=Path))(f)
 
 
+def out_path(ctx, param, value):
+    """--out: a folder; an empty value is refused (it would write into the current folder)."""
+    if value is None:
+        return None
+    if not str(value).strip():
+        raise click.BadParameter("an empty path: give the folder for the results", param=param)
+    return Path(value)
+
+
 def output_options(f):
     f = click.option("--json", "as_json", is_flag=True, help="Print one JSON object on stdout.")(f)
-    f = click.option("--out", type=click.Path(file_okay=False, path_type=Path), default=None,
+    f = click.option("--out", type=click.Path(file_okay=False), default=None, callback=out_path,
                      help="Folder for HDF5, CSV and PNG results.")(f)
     f = click.option("-v", "--verbose", is_flag=True, help="More progress output on stderr.")(f)
     return f

@@ -25,7 +25,9 @@ def bem(case, periods, export, no_cache, bem_file, out, as_json, verbose):
     from ..bem import hydro
     from ..cases import parse_range
     c = _load(case)
-    rng = parse_range(periods, "--periods", unit="s", positive=True) if periods else None
+    rng = parse_range(periods, "--periods", unit="s", positive=True) if periods is not None else None
+    if export is not None and not export.parent.is_dir():
+        raise InputError(f"--export = {str(export)!r}: the folder {str(export.parent)!r} does not exist")
     if no_cache and not bem_file:
         coeffs, info = hydro.bem(c, use_cache=False, progress=verbose)
     else:
@@ -86,7 +88,7 @@ def rao(case, height, cd, periods, b_pto, methods, bem_file, out, as_json, verbo
     b = c.pto.damping if b_pto is None else b_pto
     if not (np.isfinite(b) and b >= 0):
         raise InputError(f"--b-pto = {b:g}: must be a finite number >= 0 [N s/m]")
-    if periods:
+    if periods is not None:
         t0, t1, n = parse_range(periods, "--periods", unit="s", positive=True)
     else:
         t0, t1, n = c.waves.rao_period_start, c.waves.rao_period_stop, c.waves.rao_n
@@ -163,7 +165,7 @@ def power_sweep(case, height, period, pto, cd, rng, methods, bem_file, out, as_j
         raise InputError(f"--period = {t:g}: must be a finite number > 0 [s]")
     kind = pto or c.pto.kind
     unit = "N s/m" if kind == "linear" else "N"
-    if rng:
+    if rng is not None:
         a, b, n = parse_range(rng, "--range", unit=unit)
     elif kind == "linear":
         a, b, n = c.pto.linear_start, c.pto.linear_stop, c.pto.n

@@ -7,11 +7,11 @@ from pathlib import Path
 import click
 
 from ..errors import InputError
-from . import _emit_json, _say, bem_option, case_argument, cli, output_options
+from . import _emit_json, _say, bem_option, case_argument, cli, out_path, output_options
 
 @cli.command()
 @click.argument("case", type=click.Path(dir_okay=False, path_type=Path))
-@click.option("--out", type=click.Path(file_okay=False, path_type=Path), required=True, help="Output folder.")
+@click.option("--out", type=click.Path(file_okay=False), required=True, callback=out_path, help="Output folder.")
 @click.option("--no-vtk", is_flag=True, help="Skip the ParaView snapshot files (binary VTU and a PVD collection).")
 @click.option("--json", "as_json", is_flag=True, help="Print the run summary as JSON on stdout.")
 @click.option("-q", "--quiet", is_flag=True, help="No progress line.")
@@ -174,12 +174,14 @@ def decay(case, dim, offset, dp, d_over_dp, n_periods, b_pto, coulomb, spring, m
 @click.option("--periods", "n_periods", type=int, default=12, show_default=True, help="Wave periods simulated.")
 @click.option("--checkpoint-every", type=float, default=None, metavar="SECONDS",
               help="Wall time between checkpoints of the run, with --out (default 600).")
+@click.option("--absorption/--no-absorption", default=None,
+              help="Active absorption at the paddle [WV-2] (default: case waves.absorption, on).")
 @click.option("--body", is_flag=True, help="Also run the flume with the case's body floating in heave (its 2D section).")
 @body_options("With --body: ", " per m", "the displaced mass of the section")
 @click.option("-q", "--quiet", is_flag=True, help="No progress line.")
 @output_options
-def waves(case, height, period, dp, h_over_dp, n_periods, checkpoint_every, body, b_pto, coulomb, spring, mass, quiet,
-          out, as_json, verbose):
+def waves(case, height, period, dp, h_over_dp, n_periods, checkpoint_every, absorption, body, b_pto, coulomb, spring,
+          mass, quiet, out, as_json, verbose):
     """SPH wave flume (2D, docs/waves.md): a piston wave maker [WV-1], a beach; wave height and
     period at the gauges against the target, and the reflection coefficient [WV-4].
 
@@ -187,5 +189,6 @@ def waves(case, height, period, dp, h_over_dp, n_periods, checkpoint_every, body
     """
     from ..waves import command
     command.command(case, height=height, period=period, dp=dp, h_over_dp=h_over_dp, n_periods=n_periods,
+                    absorption=absorption,
                     checkpoint_every=checkpoint_every, out=out, as_json=as_json, quiet=quiet, body=body, b_pto=b_pto,
                     coulomb=coulomb, spring=spring, mass=mass)

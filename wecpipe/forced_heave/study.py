@@ -240,7 +240,7 @@ def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33
     if remesh and dim != "axi":
         raise InputError(f"--remesh with --dim {dim}: splitting and merging of rings is for --axisymmetric only "
                          "(2D and 3D particles keep their area)")
-    if dp_sweep and d_over_dp_sweep:
+    if dp_sweep is not None and d_over_dp_sweep is not None:
         raise InputError("--dp-sweep and --d-over-dp-sweep: give one of them, not both")
     for option, v in (("--dp", dp), ("--d-over-dp", d_over_dp)):
         if v is not None and not v > 0:   # also catches NaN
@@ -251,9 +251,9 @@ def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33
     n_analysis = min(fh.analysis_periods, periods - 1)
     if periods < 2:
         raise InputError(f"--periods = {periods}: must be >= 2 (the first period is the ramp)")
-    if dp_sweep:
+    if dp_sweep is not None:
         resolutions = [("dp", v) for v in _floats(dp_sweep, "--dp-sweep")]
-    elif d_over_dp_sweep:
+    elif d_over_dp_sweep is not None:
         resolutions = [("d_over_dp", v) for v in _floats(d_over_dp_sweep, "--d-over-dp-sweep")]
     elif dp is not None:
         resolutions = [("dp", dp)]

@@ -22,13 +22,15 @@ from ..forced_heave.output import echo
 from ..floating import body as fbody
 from . import flume, response, tank
 
-KEY_VERSION = 3   # 2: the tank's own smoothing length and artificial viscosity; 3: x_body on the lattice
+KEY_VERSION = 4   # 2: the tank's own smoothing length and artificial viscosity; 3: x_body on the lattice;
+                  # 4: active absorption at the paddle
 CHECKPOINT_EVERY = 600.0
 
 
 def run_key(case, fl, t_end, floating=None):
     fields = {"v": KEY_VERSION, "case": case.hash, "dp": fl.dp, "H": fl.height, "T": fl.period, "t_end": t_end,
-              "ramp": fl.ramp_periods, "coefh": fl.settings.coefh, "alpha": fl.settings.alpha}
+              "ramp": fl.ramp_periods, "coefh": fl.settings.coefh, "alpha": fl.settings.alpha,
+              "absorption": fl.absorption}
     if floating is not None:
         fields["body"] = {"mass": floating.mass, "damping": floating.pto.damping, "friction": floating.pto.friction,
                           "stiffness": floating.pto.stiffness}
@@ -36,7 +38,7 @@ def run_key(case, fl, t_end, floating=None):
 
 
 def command(case_path, *, height, period, dp, h_over_dp, n_periods, checkpoint_every, out, as_json, quiet,
-            body=False, b_pto=0.0, coulomb=0.0, spring=0.0, mass=None):
+            body=False, b_pto=0.0, coulomb=0.0, spring=0.0, mass=None, absorption=None):
     case = load_case(case_path)
     if dp is not None and h_over_dp is not None:
         raise InputError("--dp and --h-over-dp: give one of them, not both")
@@ -45,7 +47,7 @@ def command(case_path, *, height, period, dp, h_over_dp, n_periods, checkpoint_e
     if checkpoint_every is not None and not (math.isfinite(checkpoint_every) and checkpoint_every >= 1.0):
         raise InputError(f"--checkpoint-every = {checkpoint_every!r}: must be a number of seconds >= 1")
     floating = _floating(case, body, b_pto, coulomb, spring, mass)
-    kw = dict(height=height, period=period, dp=dp, h_over_dp=h_over_dp, periods=n_periods)
+    kw = dict(height=height, period=period, dp=dp, h_over_dp=h_over_dp, periods=n_periods, absorption=absorption)
     fl = tank.setup(case, **kw)
     fl_body = tank.setup(case, **kw, body=True) if floating is not None else None
     t_end = n_periods * fl.period
@@ -61,7 +63,8 @@ def command(case_path, *, height, period, dp, h_over_dp, n_periods, checkpoint_e
     res.update(case=case.name, run_key=key, height_target=fl.height, period_target=fl.period, dp=fl.dp,
                depth=fl.depth, wavelength=fl.wavelength, stroke=fl.stroke, length=fl.length,
                particles=fl.particles.n, steps=r.steps, wall_time_s=r.wall_time,
-               coefh=fl.settings.coefh, alpha=fl.settings.alpha)
+               coefh=fl.settings.coefh, alpha=fl.settings.alpha, absorption=fl.absorption,
+               paddle_offset_max=None if r.paddle_offset is None else float(np.max(np.abs(r.paddle_offset))))
     if out is not None:
         _write(case, fl, r, res, path, as_json)
     if fl_body is not None:
@@ -118,7 +121,7 @@ def _body_run(case, fl, floating, t_end, empty, out, tag, checkpoint_every, as_j
 
 def _flume(fl, t_end, path, key, floating, checkpoint_every, as_json, quiet):
     """The flume run of this key: read back when finished, else run (resuming a checkpoint)."""
-    names = ["time"] + [f"eta_{n}" for n in fl.gauges]
+    names = ["time"] + [f"eta_{n}" for n in fl.gauges] + (["paddle_offset"] if fl.absorption else [])
     if floating is not None:
         names += [f"body_{k}" for k in fbody.SERIES]
     got = runstate.finished(path, key, names)
@@ -127,7 +130,7 @@ def _flume(fl, t_end, path, key, floating, checkpoint_every, as_json, quiet):
         series, wall, steps = got
         eta = np.column_stack([series[f"eta_{n}"] for n in fl.gauges])
         body = {k: series[f"body_{k}"] for k in fbody.SERIES} if floating is not None else None
-        return flume.FlumeRun(series["time"], eta, wall, steps, False, body)
+        return flume.FlumeRun(series["time"], eta, wall, steps, False, body, series.get("paddle_offset"))
 
     def run(**kw):
         return flume.run(fl, t_end, floating=floating, **kw)
@@ -139,6 +142,8 @@ def _flume(fl, t_end, path, key, floating, checkpoint_every, as_json, quiet):
 def _gauge_series(fl, r):
     """The gauge series of a flume run, as written to its files, and their units."""
     series = {"time": r.time, **{f"eta_{n}": r.elevation[:, j] for j, n in enumerate(fl.gauges)}}
+    if r.paddle_offset is not None:   # the absorption's paddle displacement beyond the target motion
+        series["paddle_offset"] = r.paddle_offset
     return series, {k: ("s" if k == "time" else "m") for k in series}
 
 

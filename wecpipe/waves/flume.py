@@ -13,7 +13,7 @@ import numpy as np
 
 from ..floating import body as fbody
 from ..io import runstate
-from . import tank, theory
+from . import absorption, tank, theory
 
 SAMPLES_PER_PERIOD = 40
 
@@ -26,6 +26,7 @@ class FlumeRun:
     steps: int
     interrupted: bool
     body: dict | None = None   # the floating body's series (floating.body.SERIES), if one floats
+    paddle_offset: np.ndarray | None = None   # the absorption's paddle displacement beyond the target [m]
 
 
 @dataclass(frozen=True)
@@ -43,35 +44,55 @@ def run(fl: tank.Flume, t_end, *, floating: FloatingSpec | None = None, progress
     checkpoint_every seconds of wall time and on Ctrl-C, and run(..., resume=state) continues
     from such a state."""
     sim = tank.make_simulation(fl)
+    absorber = _absorber(fl)
     if floating is not None:
         fbody.attach(sim, mass=floating.mass, scale=1.0, origin=0.0, release=0.0, pto=floating.pto, body=1)
-    times, etas, wall0, before = [], [], 0.0, None
+    times, etas, offsets, wall0, before = [], [], [], 0.0, None
     if resume is not None:
         sim.restore(*(np.asarray(resume[k], dtype=float) for k in runstate.PARTICLE_FIELDS), float(resume["time"]),
                     int(resume["steps"]))
         times, etas = list(resume["gauge_time"]), [np.asarray(e) for e in resume["elevation"]]
         wall0 = float(resume["wall_time"])
+        if absorber is not None:
+            absorber.restore(sim, resume["absorber"])
+            offsets = list(resume["paddle_offset"])
         if floating is not None:
             fbody.restore(sim, resume["body"], body=1)
             before = resume["series"]
     t0 = _time.perf_counter()
 
+    j_abs = list(fl.gauges).index("absorber") if absorber is not None else None
+
     def gauge(s):
         times.append(s.time)
         etas.append(tank.elevations(s, fl))
+        if absorber is not None:
+            absorber.update(s, s.time, float(etas[-1][j_abs]))
+            offsets.append(absorber.x_c)
 
     def state(s):
         st = {**runstate.particle_state(s), "wall_time": wall0 + _time.perf_counter() - t0,
               "gauge_time": np.asarray(times), "elevation": np.asarray(etas).reshape(len(times), len(fl.gauges))}
         if floating is not None:
             st.update(body=fbody.state(s, body=1), series=fbody.series(s, before, body=1))
+        if absorber is not None:
+            st.update(absorber=absorber.state(), paddle_offset=np.asarray(offsets))
         return st
     stats = runstate.run_saving(sim, t_end, state, progress=progress, checkpoint=checkpoint,
                                 checkpoint_every=checkpoint_every, every=fl.period / SAMPLES_PER_PERIOD,
                                 callback=gauge)
     return FlumeRun(np.asarray(times), np.asarray(etas).reshape(len(times), len(fl.gauges)),
                     wall0 + _time.perf_counter() - t0, sim.steps, stats.interrupted,
-                    fbody.series(sim, before, body=1) if floating is not None else None)
+                    fbody.series(sim, before, body=1) if floating is not None else None,
+                    np.asarray(offsets) if absorber is not None else None)
+
+
+def _absorber(fl: tank.Flume):
+    """The paddle's active absorption [WV-2] on the flume's target motion, or None."""
+    if not fl.absorption:
+        return None
+    return absorption.Absorber(omega=fl.omega, k=fl.wavenumber, depth=fl.depth, x_gauge=fl.gauges["absorber"],
+                               target=fl.motion, body=0)
 
 
 def arrival(fl: tank.Flume, x):

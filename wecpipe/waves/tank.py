@@ -19,6 +19,7 @@ from .. import sph
 from ..cases import Case, CaseError
 from ..forced_heave import geometry
 from . import theory
+from .absorption import gauge_position as absorption_gauge
 
 MAX_PARTICLES = 3e7
 BODY_WAVELENGTHS, CLEAR_WAVELENGTHS, BEACH_WAVELENGTHS = 1.5, 1.0, 1.5
@@ -40,6 +41,7 @@ class Flume:
     settings: sph.SolverSettings
     particles: sph.ParticleSet
     ramp_periods: float
+    absorption: bool = True    # active absorption at the paddle [WV-2], reading gauge "absorber"
 
     @property
     def wavelength(self):
@@ -50,7 +52,7 @@ class Flume:
         return 2 * math.pi / self.period
 
 
-def gauge_positions(x_body, wavelength, depth):
+def gauge_positions(x_body, wavelength, depth, absorption=False):
     """The gauges: at the paddle (a tenth of a wavelength in front of it), "near" (two depths
     out, where the paddle's evanescent modes have decayed to exp(-2 pi); at most half a
     wavelength), three for the
@@ -58,19 +60,24 @@ def gauge_positions(x_body, wavelength, depth):
     Mansard and Funke's advice: x12 near lambda/10, lambda/6 < x13 < lambda/3 and away from
     lambda/5 and 3 lambda/10), and at the body's position."""
     x1 = x_body - 0.5 * wavelength
-    return {"paddle": 0.1 * wavelength, "near": min(2 * depth, 0.5 * wavelength), "mf1": x1, "mf2": x1 + 0.1 * wavelength, "mf3": x1 + 0.25 * wavelength,
-            "body": x_body}
+    g = {"paddle": 0.1 * wavelength, "near": min(2 * depth, 0.5 * wavelength), "mf1": x1, "mf2": x1 + 0.1 * wavelength,
+         "mf3": x1 + 0.25 * wavelength, "body": x_body}
+    if absorption:   # the gauge the paddle's active absorption reads
+        g["absorber"] = absorption_gauge(wavelength)
+    return g
 
 
 def setup(case: Case, *, height=None, period=None, dp=None, h_over_dp=None, periods=10.0, ramp_periods=2.0,
-          coefh=None, alpha=None, body=False) -> Flume:
+          coefh=None, alpha=None, body=False, absorption=None) -> Flume:
     """The empty flume of `case` for a regular wave of height H and period T (default: the
     case's [waves]); dp from --dp or H/dp (default 8); smoothing and artificial viscosity from
     coefh and alpha (default: the case's waves.sph_coefh and waves.sph_alpha). body: the case's
-    body (its 2D section) at its draft at x_body, particle body 1, the fluid cleared from it."""
+    body (its 2D section) at its draft at x_body, particle body 1, the fluid cleared from it.
+    absorption: the paddle's active absorption (default: the case's waves.absorption)."""
     w, fh, g = case.waves, case.forced_heave, case.water.gravity
     coefh = w.sph_coefh if coefh is None else float(coefh)
     alpha = w.sph_alpha if alpha is None else float(alpha)
+    absorption = w.absorption if absorption is None else bool(absorption)
     H = w.height if height is None else float(height)
     T = w.period if period is None else float(period)
     for name, v in (("height", H), ("period", T)):
@@ -119,8 +126,8 @@ def setup(case: Case, *, height=None, period=None, dp=None, h_over_dp=None, peri
         water, body_group = _place_body(case, water, x_body, lam, dp, layers, top)
         groups.append(body_group)
     ps = sph.assemble([(water, sph.FLUID, -1)] + groups, dp, 2, case.water.density, g, st.eos_b, 0.0)
-    return Flume(dp, depth, H, T, k, stroke, length, x_body, (beach0, length), gauge_positions(x_body, lam, depth),
-                 (t, xp, vp), st, ps, ramp_periods)
+    return Flume(dp, depth, H, T, k, stroke, length, x_body, (beach0, length),
+                 gauge_positions(x_body, lam, depth, absorption), (t, xp, vp), st, ps, ramp_periods, absorption)
 
 
 def _place_body(case, water, x_body, lam, dp, layers, top):
