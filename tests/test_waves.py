@@ -67,11 +67,13 @@ sph_coefh = 1.5
 @pytest.fixture(scope="module")
 def small_flume_run():
     # depth 0.1 m, T = 0.53 s (wavelength 0.40 m, kd = 1.6), H = 0.02 m at H/dp = 2: 2,300
-    # particles, seven periods, about 35 s on two cores
+    # particles, seven periods, about 35 s on two cores. The wave maker alone: without the
+    # active absorption, which holds the wave at its gauge (one wavelength out) to the target and
+    # so would hide a wrong stroke (it is tested on its own below)
     from wecpipe.cases import parse_case
     from wecpipe.waves import flume, tank
     case = parse_case(FLUME, "small_flume.toml")
-    fl = tank.setup(case, h_over_dp=2, periods=7)
+    fl = tank.setup(case, h_over_dp=2, periods=7, absorption=False)
     r = flume.run(fl, 7 * fl.period)
     return fl, r, flume.analyse(fl, r.time, r.elevation)
 
@@ -156,30 +158,32 @@ def test_standing_wave_keeps_its_height_and_period_at_the_tank_numerics():
 
 
 def test_active_absorption_takes_a_standing_wave_out_through_the_paddle():
-    # A standing wave (depth 0.1 m, lambda 0.4 m, kd 1.6, 10 dp over the depth) between a wall and
-    # a piston that reads the surface half a wavelength out and moves to absorb what comes in
-    # [WV-2], with no wave to make. Half of the standing wave runs at the paddle and is taken out
-    # within a period; the other half reflects off the wall and is taken out one crossing later,
-    # about 2 lambda / c_g = 3.3 periods from the start. Measured: the surface's largest elevation
-    # in the fifth period is 0.07 of the start's. A fixed wall keeps 0.85 to 1.1 of it
-    # (test_standing_wave_keeps_its_height_and_period_at_the_tank_numerics); bound: below 0.25.
+    # A standing wave cos(kx) (depth 0.1 m, lambda 0.4 m, kd 1.6, 10 dp over the depth) in a tank
+    # 1.5 wavelengths long between a wall and a piston that reads the surface one wavelength out
+    # and moves to absorb what comes in [WV-2], with no wave to make. Half of the standing wave
+    # runs at the paddle, the other half reflects off the wall first: all of it has reached the
+    # paddle after 2 L / c_g = 4.7 periods. Measured: the projection of the surface on cos(kx) in
+    # the sixth period is 0.11 of its start (0.88 without absorption, as a fixed wall keeps it,
+    # test_standing_wave_keeps_its_height_and_period_at_the_tank_numerics); bound 0.25. The
+    # paddle's correction has settled by then: below a tenth of its largest.
     from wecpipe import sph
     from wecpipe.waves import absorption
     d, lam, a, g = 0.1, 0.4, 0.005, 9.81
+    length = 1.5 * lam
     k = 2 * math.pi / lam
     w = math.sqrt(g * k * math.tanh(k * d))
     dp, coefh, top = d / 10, 2.0, 0.05
     layers = sph.wall_layers(dp, 2, coefh)
     back = (layers + 2) * dp
-    water = sph.lattice((0, 0, -d), (lam, 0, 0), dp, 2)
-    walls = sph.box_walls((-back, 0, -d), (lam, 0, top), dp, 2, layers)
+    lo, hi = (-back, 0, -d), (length, 0, top)
+    water = sph.lattice((0, 0, -d), (length, 0, 0), dp, 2)
+    walls = sph.box_walls(lo, hi, dp, 2, layers)
     paddle = sph.lattice((-layers * dp, 0.0, -d), (0.0, 0.0, top), dp, 2)
     ghost = np.zeros_like(paddle)
-    ghost[:, 0] = -2 * paddle[:, 0]
+    ghost[:, 0] = -2 * paddle[:, 0]     # mirrored through the paddle's face x = 0
     st = sph.SolverSettings(dim=2, dp=dp, c0=15 * math.sqrt(g * d), coefh=coefh, alpha=0.0, boundary="mdbc",
-                            lo=(-back, 0, -d), hi=(lam, 0, top))
-    ps = sph.assemble([(water, sph.FLUID, -1),
-                       (walls, sph.WALL, -1, sph.box_wall_ghosts(walls, (-back, 0, -d), (lam, 0, top), 2)),
+                            lo=lo, hi=hi)
+    ps = sph.assemble([(water, sph.FLUID, -1), (walls, sph.WALL, -1, sph.box_wall_ghosts(walls, lo, hi, 2)),
                        (paddle, sph.MOVING, 0, ghost)], dp, 2, 1000.0, g, st.eos_b, 0.0)
     x, z, f = ps.pos[:, 0], ps.pos[:, 2], ps.kind == sph.FLUID
     ps.vel[f, 0] = -a * w * np.cosh(k * (z[f] + d)) / np.sinh(k * d) * np.sin(k * x[f])
@@ -188,21 +192,21 @@ def test_active_absorption_takes_a_standing_wave_out_through_the_paddle():
     x_g = absorption.gauge_position(lam)
     ab = absorption.Absorber(omega=w, k=k, depth=d, x_gauge=x_g)
     ab.update(sim, 0.0, 0.0)
-    xs = np.linspace(dp, lam - dp, 41)
-    t, peak = [], []
+    xs = np.linspace(dp, length - dp, 121)
+    t, amp = [], []
 
     def sample(s):
         eta = np.asarray(s.surface_elevation(np.r_[x_g, xs], 0 * np.r_[x_g, xs], -d + 0.25 * dp, top - dp))
         ab.update(s, s.time, float(eta[0]))
         t.append(s.time)
-        peak.append(np.max(np.abs(eta[1:] - np.mean(eta[1:]))))
+        amp.append(2 * np.trapezoid(eta[1:] * np.cos(k * xs), xs) / length)
     period = 2 * math.pi / w
-    sph.run(sim, 5 * period, every=period / 40, callback=sample)
-    t, peak = np.asarray(t), np.asarray(peak)
-    assert np.max(peak[t < period]) > 0.8 * a          # the wave was there
-    assert np.max(peak[t >= 4 * period]) < 0.25 * a
-    # the paddle's drift term keeps it near its place: within a tenth of the wave's amplitude
-    assert abs(ab.x_c) < 0.1 * a / theory.biesel_ratio(k, d) * 2
+    sph.run(sim, 6 * period, every=period / 40, callback=sample)
+    t, amp = np.asarray(t), np.abs(amp)
+    assert np.max(amp[t < period]) > 0.8 * a          # the wave was there
+    assert np.max(amp[t >= 5 * period]) < 0.25 * a
+    times, u_c = ab.correction
+    assert np.max(np.abs(u_c[times >= 5 * period])) < 0.1 * np.max(np.abs(u_c))
 
 
 BODY_FLUME = """
@@ -258,3 +262,15 @@ def test_waves_command_body_options(tmp_path):
         r = CliRunner().invoke(cli, ["waves", str(path), *args, "--out", str(tmp_path / "o")])
         assert r.exit_code == 2 and field in r.stderr and "Traceback" not in r.output, (args, r.output)
     assert not (tmp_path / "o").exists()
+
+
+def test_a_body_is_settled_only_when_every_later_period_agrees():
+    # SPEC section 8: the response is read once successive periods' amplitudes stay within 2 %.
+    # A beating record in which two neighbouring periods happen to agree is not settled; a
+    # record whose last three periods agree is, from the first of them.
+    from wecpipe.waves import response
+    beat = np.array([[i, a] for i, a in enumerate([1.9, 0.37, 1.08, 2.26, 0.72, 0.71, 1.39, 3.2, 2.7])], float)
+    assert response.settled_start(beat) is None
+    calm = np.array([[i, a] for i, a in enumerate([1.9, 1.2, 1.00, 1.01, 1.005, 1.0])], float)
+    assert response.settled_start(calm) == 2.0
+    assert response.settled_start(calm[:4]) is None      # two agreeing periods are too few

@@ -5,11 +5,15 @@ A piston's velocity u_p and the waves at its face obey, to first order for one f
 u_p = G (eta_out - eta_in) with G = omega / F(kd), F = H/S the Biesel ratio of [WV-1] (G tends
 to sqrt(g/d) in shallow water, the gain written in [WV-2]). To send out only the target wave
 the paddle adds u_c = -G eta_in(0, t) to the target's velocity. eta_in at the face is estimated
-from a gauge at x_g = lambda/2 (past the paddle's evanescent modes) and the paddle's own
+from a gauge at x_g = lambda (past the paddle's evanescent modes) and the paddle's own
 velocity: eta_m(x_g, t) = eta_out(0, t - tau) + eta_in(0, t + tau) with tau = x_g / c and
 eta_out(0, t) = u_p(t)/G + eta_in(0, t), so for one frequency
 eta_in(0, t) = (eta_m(x_g, t) - u_p(t - tau)/G) / (2 cos(k x_g)). Unlike eta_m - eta_target,
 this counts the paddle's correction waves as outgoing, so it holds through start-up transients.
+At another frequency w' the estimate is cos(w' tau) / cos(w tau) times the incoming wave: at
+x_g = lambda that is 1 at w' = 0 and 2w (the mean level and the second harmonic are absorbed,
+not amplified); at lambda/2 it would be -1 there, and a standing wave of the tank test
+(tests/test_waves.py) kept half its amplitude instead of losing nine tenths.
 The correction is held between gauge samples; a drift term -x_c / (DRIFT_PERIODS T) keeps the
 paddle's mean position at its target, and the gauge's mean over the last period is removed
 (the set-down and the [WV-3] level's own offset would otherwise push the paddle steadily).
@@ -27,8 +31,8 @@ HORIZON_PERIODS = 1.0  # the motion table set at each update reaches this far ah
 
 
 def gauge_position(wavelength):
-    """Where the absorber reads the surface: half a wavelength from the paddle (cos(k x_g) = -1)."""
-    return 0.5 * wavelength
+    """Where the absorber reads the surface: one wavelength from the paddle (cos(k x_g) = 1)."""
+    return float(wavelength)
 
 
 class Absorber:
@@ -42,7 +46,7 @@ class Absorber:
         self.gain = self.omega / biesel_ratio(self.k, depth)
         self.delay = x_gauge * self.k / self.omega
         self.two_cos = 2.0 * math.cos(self.k * x_gauge)
-        if abs(self.two_cos) < 1.0:
+        if abs(self.two_cos) < 0.5:
             raise ValueError(f"absorption gauge at k x = {self.k * x_gauge:.3g}: too close to a quarter wavelength")
         self.period = 2 * math.pi / self.omega
         self.body = body

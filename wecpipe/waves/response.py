@@ -25,21 +25,31 @@ def per_period_amplitude(t, z, period, t_from):
     return np.asarray(out, float).reshape(-1, 2)
 
 
+def settled_start(amps, min_periods=3):
+    """Start of the settled record: the first period from which every successive pair of
+    per-period amplitudes to the end is within SETTLED, over at least min_periods periods; None
+    when there is none (one pair that happens to agree is not a settled motion)."""
+    start = None
+    for i in range(len(amps) - 1, 0, -1):
+        if abs(amps[i, 1] - amps[i - 1, 1]) > SETTLED * max(amps[i, 1], 1e-300):
+            break
+        start = i - 1
+    if start is None or len(amps) - start < min_periods:
+        return None
+    return float(amps[start, 0])
+
+
 def analyse(fl: tank.Flume, run: flume.FlumeRun, *, height_at_body=None):
     """The body's heave amplitude (first harmonic at the wave frequency) and mean absorbed
-    power [W/m] over the whole periods from the first settled one (successive per-period
-    amplitudes within SETTLED) to the end; the RAO |xi| / (H/2) with H the empty tank's height at
+    power [W/m] over the whole periods from the first settled one (every successive pair of
+    per-period amplitudes from there to the end within SETTLED) to the end; the RAO |xi| / (H/2) with H the empty tank's height at
     the body (height_at_body) or, without it, the target. None entries where the record is too
     short."""
     s = run.body
     t, z, p = s["time"], s["heave"], s["power"]
     t_on = flume.arrival(fl, fl.x_body) + SETTLE_PERIODS * fl.period
     amps = per_period_amplitude(t, z, fl.period, t_on)
-    start = None
-    for i in range(1, len(amps)):
-        if abs(amps[i, 1] - amps[i - 1, 1]) <= SETTLED * max(amps[i, 1], 1e-300):
-            start = amps[i - 1, 0]
-            break
+    start = settled_start(amps)
     h_ref = fl.height if height_at_body is None else float(height_at_body)
     out = {"t_on": t_on, "settled_from": start, "periods": None, "heave_amplitude": None, "rao": None,
            "mean_power": None, "period_amplitudes": amps[:, 1].tolist(), "height_reference": h_ref,
