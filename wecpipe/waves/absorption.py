@@ -12,8 +12,7 @@ eta_in(0, t) = (eta_m(x_g, t) - u_p(t - tau)/G) / (2 cos(k x_g)). Unlike eta_m -
 this counts the paddle's correction waves as outgoing, so it holds through start-up transients.
 At another frequency w' the estimate is cos(w' tau) / cos(w tau) times the incoming wave: at
 x_g = lambda that is 1 at w' = 0 and 2w (the mean level and the second harmonic are absorbed,
-not amplified); at lambda/2 it would be -1 there, and a standing wave of the tank test
-(tests/test_waves.py) kept half its amplitude instead of losing nine tenths.
+not amplified); at lambda/2 it would be -1 there.
 The correction is held between gauge samples; a drift term -x_c / (DRIFT_PERIODS T) keeps the
 paddle's mean position at its target, and the gauge's mean over the last period is removed
 (the set-down and the [WV-3] level's own offset would otherwise push the paddle steadily).
