@@ -267,7 +267,7 @@ def test_fluid_stays_out_of_a_fine_body_whose_side_is_on_a_lattice_line():
     # Bound: 0.5 dp past the surface, i.e. in among the body's outer column, which the unfixed
     # set-up passes at t = 0.65 s. The tank is cut to 0.4 wavelengths with a 0.2 damping band
     # (half the particles): there the fluid came within 0.11 dp past the surface, the unfixed
-    # set-up 1.05 dp (measured, with _clear_of_flat_faces keeping every point).
+    # set-up 1.05 dp (measured, with clear_of_flat_faces keeping every point).
     case = load_case("cases/cylinder2.toml")
     case = dataclasses.replace(case, forced_heave=dataclasses.replace(case.forced_heave, tank_wavelengths=0.4,
                                                                       damping_wavelengths=0.2))

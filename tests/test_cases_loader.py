@@ -72,7 +72,7 @@ def test_missing_file():
 
 def test_parse_range():
     assert parse_range("0:10:11", "--range") == (0.0, 10.0, 11)
-    for bad, m in (("1:2", "START:STOP:N"), ("2:1:5", "STOP must be > START"), ("0:1:1", "N must be >= 2"),
+    for bad, m in (("1:2", "START:STOP:N"), ("2:1:5", "STOP must be > START"), ("0:1:1", "N must be from 2 to 100000"), ("0:1:100001", "N must be from 2 to 100000"),
                    ("-1:1:3", "START must be >= 0")):
         with pytest.raises(CaseError, match=m):
             parse_range(bad, "--range")

@@ -79,7 +79,7 @@ def test_body_on_a_finer_lattice_fills_the_same_shell():
         assert fs.body_volume == base.body_volume
         # mDBC ghosts mirror each particle into the fluid: outside the body
         g = ps.pos[body] + ps.ghost[body]
-        assert not np.any(forced.geometry._inside_body(g, "cylinder", 2, 0.1, 0.12, 0.09))
+        assert not np.any(forced.geometry.inside_body(g, "cylinder", 2, 0.1, 0.12, 0.09))
     with pytest.raises(CaseError, match="body_refine = 5"):
         forced.setup(case, dim=2, body_refine=5)
     with pytest.raises(CaseError, match="forced_heave.body_refine = 0: must be >= 1"):

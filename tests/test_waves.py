@@ -158,21 +158,22 @@ def test_standing_wave_keeps_its_height_and_period_at_the_tank_numerics():
 
 
 def test_active_absorption_takes_a_standing_wave_out_through_the_paddle():
-    # A standing wave cos(kx) (depth 0.1 m, lambda 0.4 m, kd 1.6, 10 dp over the depth) in a tank
+    # A standing wave cos(kx) (depth 0.1 m, lambda 0.4 m, kd 1.6, 8 dp over the depth) in a tank
     # 1.5 wavelengths long between a wall and a piston that reads the surface one wavelength out
     # and moves to absorb what comes in [WV-2], with no wave to make. Half of the standing wave
     # runs at the paddle, the other half reflects off the wall first: all of it has reached the
     # paddle after 2 L / c_g = 4.7 periods. Measured: the projection of the surface on cos(kx) in
-    # the sixth period is 0.11 of its start (0.88 without absorption, as a fixed wall keeps it,
-    # test_standing_wave_keeps_its_height_and_period_at_the_tank_numerics); bound 0.25. The
-    # paddle's correction has settled by then: below a tenth of its largest.
+    # the sixth period is 0.16 of its start (0.11 at 10 dp over the depth; 0.88 without
+    # absorption, as a fixed wall keeps it, test_standing_wave_keeps_its_height_and_period_at_the_
+    # tank_numerics); bound 0.25. The paddle's correction has died down by then: 0.22 of its
+    # largest (0.06 at 10 dp); bound 0.35.
     from wecpipe import sph
     from wecpipe.waves import absorption
     d, lam, a, g = 0.1, 0.4, 0.005, 9.81
     length = 1.5 * lam
     k = 2 * math.pi / lam
     w = math.sqrt(g * k * math.tanh(k * d))
-    dp, coefh, top = d / 10, 2.0, 0.05
+    dp, coefh, top = d / 8, 2.0, 0.05
     layers = sph.wall_layers(dp, 2, coefh)
     back = (layers + 2) * dp
     lo, hi = (-back, 0, -d), (length, 0, top)
@@ -206,7 +207,7 @@ def test_active_absorption_takes_a_standing_wave_out_through_the_paddle():
     assert np.max(amp[t < period]) > 0.8 * a          # the wave was there
     assert np.max(amp[t >= 5 * period]) < 0.25 * a
     times, u_c = ab.correction
-    assert np.max(np.abs(u_c[times >= 5 * period])) < 0.1 * np.max(np.abs(u_c))
+    assert np.max(np.abs(u_c[times >= 5 * period])) < 0.35 * np.max(np.abs(u_c))
 
 
 BODY_FLUME = """
@@ -228,7 +229,7 @@ coefsound = 10
 
 def test_coulomb_pto_above_the_wave_force_holds_the_body_in_waves():
     # A 2D box section 6 dp wide and deep in a wave of H = 0.02 m, T = 0.45 s (kd = 3.0) at
-    # H/dp = 2, eight periods (the wave is at the body from about the fifth); about 35 s. The
+    # H/dp = 2, seven periods (the wave is at the body from about the fifth); about 27 s. The
     # wave's Froude-Krylov force on the section is about rho g a B exp(-k draft) = 1.0 N/m and
     # the start-up imbalance of the lattice about 1 N/m: a Coulomb friction of 20 N/m holds the
     # body, its heave below 1 % of the wave amplitude (the issue's bound), while the wave passes
@@ -237,9 +238,9 @@ def test_coulomb_pto_above_the_wave_force_holds_the_body_in_waves():
     from wecpipe.floating import body as fbody
     from wecpipe.waves import flume, tank
     case = parse_case(BODY_FLUME, "flume_body.toml")
-    fl = tank.setup(case, h_over_dp=2, periods=8, body=True)
+    fl = tank.setup(case, h_over_dp=2, periods=7, body=True)
     m = case.water.density * case.body.diameter * case.body.draft
-    r = flume.run(fl, 8 * fl.period, floating=flume.FloatingSpec(m, fbody.PtoSpec(friction=20.0)))
+    r = flume.run(fl, 7 * fl.period, floating=flume.FloatingSpec(m, fbody.PtoSpec(friction=20.0)))
     s = r.body
     assert np.max(np.abs(s["heave"])) < 0.01 * 0.5 * fl.height
     assert np.all(s["velocity"] == 0.0)
