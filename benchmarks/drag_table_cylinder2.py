@@ -10,7 +10,9 @@ Runs, in order (each resumable, finished runs read back from OUT):
     wecpipe power-sweep cases/cylinder2_axi.toml --pto linear|coulomb --cd OUT/cylinder2_axi_drag.toml
         --method fd,td --json
 and writes benchmarks/drag_table_cylinder2.json (the table, its power-law fit, and each curve's
-maximum power and where it lies, for Cd = 0, the table and Cd = 1.5; rows keyed by D/dp).
+maximum power and where it lies, for Cd = 0, the table and Cd = 1.5; rows keyed by D/dp), and
+the figures benchmarks/drag_table_cylinder2.png (Cd against KC) and
+drag_table_cylinder2_{linear,coulomb}.png (the power curves with both drag models).
 The estimate printed first scales the case's measured D/dp = 50 run (45.6 min, 101629 particles,
 27699 steps; docs/axisymmetric.md) by (N/50)^3 per amplitude. Run alone: OpenMP threads spin.
 """
@@ -18,11 +20,12 @@ from __future__ import annotations
 
 import argparse
 import json
+import shutil
 import subprocess
 import sys
 import time
 
-from _common import ROOT, merge_rows, read, write
+from _common import HERE, ROOT, merge_rows, read, write
 
 NAME = "drag_table_cylinder2"
 CASE = ROOT / "cases" / "cylinder2_axi.toml"
@@ -42,7 +45,8 @@ def curve_summary(result):
     return [{"method": c["method"], "drag_model": c["drag_model"], "cd": c["cd"],
              "power_max": c["power_max"], "setting_at_max": c["damping_opt_argmax"],
              "formula_setting": c["damping_opt_formula"], "power_at_formula": c["power_at_formula"],
-             "kc_at_max": None if c.get("kc") is None else _at(c, result)} for c in result["curves"]]
+             "kc_at_max": None if c.get("kc") is None else _at(c, result),
+             "td_iterations": c.get("td_iterations"), "td_converged": c.get("td_converged")} for c in result["curves"]]
 
 
 def _at(curve, result):
@@ -64,6 +68,7 @@ def main():
     fh, wall = wecpipe("forced-heave", CASE, "--amplitudes", args.amplitudes, "--d-over-dp", args.d_over_dp,
                        "--out", args.out, "--json")
     table = fh["drag_table"]
+    shutil.copyfile(table["file"].replace(".toml", ".png"), HERE / f"{NAME}.png")
     row = {"d_over_dp": args.d_over_dp, "amplitudes": args.amplitudes, "command_wall_s": wall,
            "points": table["points"], "fits": table["fits"],
            "runs": [{"amplitude": r["amplitude"], "kc": r["kc"], "cd": r["drag_coefficient"],
@@ -77,7 +82,8 @@ def main():
             print(f"fit: Cd = {f['a']:.3g} KC^-{f['b']:.3g}, R^2 {f['r2']:.3f}")
     for pto, rng in (("linear", "0:150:151"), ("coulomb", "0:16:161")):
         res, _ = wecpipe("power-sweep", CASE, "--pto", pto, "--range", rng, "--height", 0.15, "--period", 1.2,
-                         "--cd", table["file"], "--method", "fd,td", "--json")
+                         "--cd", table["file"], "--method", "fd,td", "--json", "--out", args.out)
+        shutil.copyfile(f"{args.out}/cylinder2_axi_power_{pto}.png", HERE / f"{NAME}_{pto}.png")
         row[pto] = curve_summary(res)
         row[f"{pto}_warnings"] = res["warnings"]
         for c in row[pto]:

@@ -247,10 +247,11 @@ def test_forced_heave_amplitude_study_writes_a_table_a_case_reads(tmp_path):
 
 @pytest.mark.parametrize("extra, match", [
     (["--amplitudes", "0.03,0.05", "--amplitude", "0.03"], "--amplitudes and --amplitude"),
-    (["--amplitudes", ""], "every value must be > 0"),
+    (["--amplitudes", ""], "every value must be a finite number > 0"),
     (["--amplitudes", "0.03,x"], "comma-separated list of numbers"),
     (["--amplitudes", "0.03,0.15"], "must be < body.draft"),
-    (["--forcing-periods", "0.8,-1"], "every value must be > 0"),
+    (["--forcing-periods", "0.8,-1"], "every value must be a finite number > 0"),
+    (["--forcing-periods", "0.8,inf"], "every value must be a finite number > 0"),
     (["--amplitudes", "0.03,0.05", "--inviscid"], "needs the viscous run")])
 def test_bad_amplitude_study_input_runs_nothing(tmp_path, extra, match):
     from test_forced_heave import section

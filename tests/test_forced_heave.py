@@ -328,6 +328,8 @@ alpha = 0.0
     (["--d-over-dp-sweep", "10,x"], "comma-separated list"),
     (["--d-over-dp", "-3"], "--d-over-dp = -3: must be > 0"),
     (["--dp", "0"], "--dp = 0: must be > 0"),
+    (["--period", "inf"], "period = inf: must be a finite number > 0"),
+    (["--d-over-dp-sweep", ""], "every value must be a finite number > 0"),
     (["--body-refine", "5"], "'--body-refine': 5 is not in the range 1<=x<=4"),
     (["--boundary", "xx"], "'--boundary': 'xx' is not one of 'mdbc', 'dbc'"),
 ])

@@ -210,12 +210,12 @@ def setup(case: Case, *, dp=None, d_over_dp=None, dim=3, quarter=True, amplitude
     T = fh.period if period is None else period
     if dp is None:
         dp = D / (fh.d_over_dp if d_over_dp is None else d_over_dp)
-    if not dp > 0:
-        raise CaseError(f"dp = {dp:g}: must be > 0 [m]")
-    if not a > 0:
-        raise CaseError(f"amplitude = {a:g}: must be > 0 [m]")
-    if not T > 0:
-        raise CaseError(f"period = {T:g}: must be > 0 [s]")
+    if not (math.isfinite(dp) and dp > 0):
+        raise CaseError(f"dp = {dp:g}: must be a finite number > 0 [m]")
+    if not (math.isfinite(a) and a > 0):
+        raise CaseError(f"amplitude = {a:g}: must be a finite number > 0 [m]")
+    if not (math.isfinite(T) and T > 0):
+        raise CaseError(f"period = {T:g}: must be a finite number > 0 [s]")
     if b.shape == "cylinder" and a >= draft:
         raise CaseError(f"amplitude = {a:g} m: must be < body.draft = {draft:g} m (the cylinder would leave the water)")
     if b.shape == "sphere" and a >= r:

@@ -33,8 +33,8 @@ def _floats(text, option):
         vals = [float(v) for v in str(text).split(",") if v.strip()]
     except ValueError:
         raise InputError(f"{option} = {text!r}: must be a comma-separated list of numbers") from None
-    if not vals or any(not v > 0 for v in vals):
-        raise InputError(f"{option} = {text!r}: every value must be > 0")
+    if not vals or any(not (math.isfinite(v) and v > 0) for v in vals):
+        raise InputError(f"{option} = {text!r}: every value must be a finite number > 0")
     return vals
 
 
