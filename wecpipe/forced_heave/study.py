@@ -100,10 +100,9 @@ def point_tag(case, fs):
             + (f"_T{t:g}" if not math.isclose(t, fh.period, rel_tol=1e-9) else ""))
 
 
-def _run_point(case, fs, *, visc_alpha, b33_source, bem_at, periods, n_analysis, out, as_json, verbose,
-               checkpoint_every):
-    """One forced-heave point (one resolution, amplitude and period): its runs, analysis and files."""
-    a33_bem, b33_bem = bem_at.get(round(fs.omega, 12), (None, None))
+def _announce(case, fs, periods, b33_bem, as_json):
+    """The point's set-up line and its warnings (lattice offsets, experimental mode, a short
+    damping zone, a low sound speed); returns the tank's return times."""
     d_dp = case.body.diameter / fs.dp
     kind = ("axisymmetric (r, z)" if fs.axisymmetric else
             f"{fs.dim}D {'quarter' if fs.quarter and fs.dim == 3 else ('half' if fs.quarter else 'full')}")
@@ -150,6 +149,15 @@ def _run_point(case, fs, *, visc_alpha, b33_source, bem_at, periods, n_analysis,
     radiating = checks.low_c0_radiation_warning(case, share)
     if radiating:
         echo("  warning: " + radiating, as_json)
+    return back
+
+
+def _run_point(case, fs, *, visc_alpha, b33_source, bem_at, periods, n_analysis, out, as_json, verbose,
+               checkpoint_every):
+    """One forced-heave point (one resolution, amplitude and period): its runs, analysis and files."""
+    a33_bem, b33_bem = bem_at.get(round(fs.omega, 12), (None, None))
+    d_dp = case.body.diameter / fs.dp
+    back = _announce(case, fs, periods, b33_bem, as_json)
     tag = (f"axi_dodp{d_dp:.4g}" if fs.axisymmetric else f"{fs.dim}d_dodp{d_dp:.4g}_{'q' if fs.quarter else 'f'}")
     if fs.body_refine != ForcedHeave.body_refine:   # a body lattice other than the default's
         tag += f"_body{fs.body_refine}"
