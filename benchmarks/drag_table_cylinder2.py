@@ -68,6 +68,8 @@ def main():
     fh, wall = wecpipe("forced-heave", CASE, "--amplitudes", args.amplitudes, "--d-over-dp", args.d_over_dp,
                        "--out", args.out, "--json")
     table = fh["drag_table"]
+    if wall < sum(r["wall_time_s"] for r in fh["runs"]):   # the runs were read back: keep the timing of the run
+        wall = next((r["command_wall_s"] for r in read(NAME).get("rows", []) if r["d_over_dp"] == args.d_over_dp), None)
     shutil.copyfile(table["file"].replace(".toml", ".png"), HERE / f"{NAME}.png")
     row = {"d_over_dp": args.d_over_dp, "amplitudes": args.amplitudes, "command_wall_s": wall,
            "points": table["points"], "fits": table["fits"],

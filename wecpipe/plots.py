@@ -202,6 +202,10 @@ def drag_figure(name, points, fits, published):
         ax.plot([q["kc"]], [q["cd"]], ("ks", "k^", "kD")[i % 3], mfc="none", ms=8, label=q["what"])
     ax.set_xscale("log")
     ax.set_yscale("log")
+    from matplotlib.ticker import ScalarFormatter
+    for axis in (ax.xaxis, ax.yaxis):
+        axis.set_major_formatter(ScalarFormatter())
+        axis.set_minor_formatter(ScalarFormatter())
     ax.set_xlabel("KC = 2 pi a / D [-]")
     ax.set_ylabel("Cd [-]")
     ax.set_title(f"{name}: drag coefficient against Keulegan-Carpenter number")

@@ -11,19 +11,23 @@ from .. import io
 from ..models import drag
 from .output import echo
 
-# SPEC section 1: published Cd at the paper's forced-heave amplitude, (diameter, amplitude, [(Cd, what)])
-PUBLISHED = {"cylinder2": (0.3, 0.1, [(1.50, "SPH (Quartier et al. 2021)"), (1.4, "experiment")]),
-             "cylinder1": (0.5, 0.045, [(1.65, "SPH (Quartier et al. 2021)"), (1.5, "reference")]),
-             "sphere": (5.0, 1.5, [(0.78, "SPH, converged"), (0.45, "CFD reference")])}
+# SPEC section 1: published Cd at the paper's forced-heave amplitude, by body
+# (shape, diameter, draft): (amplitude, [(Cd, what)])
+PUBLISHED = {("cylinder", 0.3, 0.28): (0.1, [(1.50, "cylinder2, SPH (Quartier et al. 2021)"),
+                                             (1.4, "cylinder2, experiment")]),
+             ("cylinder", 0.5, 0.11): (0.045, [(1.65, "cylinder1, SPH (Quartier et al. 2021)"),
+                                               (1.5, "cylinder1, reference")]),
+             ("sphere", 5.0, 2.5): (1.5, [(0.78, "sphere, SPH, converged"), (0.45, "sphere, CFD reference")])}
 
 
 def published_points(case):
-    """[(KC, Cd, label)] of SPEC section 1 for a case of that name and diameter; [] otherwise."""
-    ref = PUBLISHED.get(case.name)
-    if ref is None or not math.isclose(ref[0], case.body.diameter, rel_tol=1e-6):
-        return []
-    kc = 2 * math.pi * ref[1] / ref[0]
-    return [(kc, cd, what) for cd, what in ref[2]]
+    """[(KC, Cd, label)] of SPEC section 1 for a body of that shape and size (whatever the case's
+    name); [] otherwise."""
+    b = case.body
+    for (shape, d, draft), (a, refs) in PUBLISHED.items():
+        if shape == b.shape and math.isclose(d, b.diameter, rel_tol=1e-6) and math.isclose(draft, b.draft, rel_tol=1e-6):
+            return [(2 * math.pi * a / d, cd, what) for cd, what in refs]
+    return []
 
 
 def table_points(groups, ladders):
