@@ -259,3 +259,13 @@ def test_bad_amplitude_study_input_runs_nothing(tmp_path, extra, match):
     r = CliRunner().invoke(cli, ["forced-heave", str(section(tmp_path)), "--dim", "2", "--out", str(out), *extra])
     assert r.exit_code == 2 and match in r.stderr, r.output
     assert not out.exists() or not any(out.iterdir())
+
+
+def test_published_points_follow_the_body_not_the_case_name():
+    # SPEC section 1's Cd of cylinder2 (1.50 SPH, 1.4 experiment at a = 0.1 m, KC 2.09) are drawn for any
+    # case with its body; another body gets none
+    from wecpipe.forced_heave import dragtable
+    c = parse_case(COARSE_CYLINDER.replace('name = "coarse_cylinder"', 'name = "mine"'), "m.toml")
+    pts = dragtable.published_points(c)
+    assert [p[1] for p in pts] == [1.50, 1.4] and pts[0][0] == pytest.approx(2 * math.pi * 0.1 / 0.3)
+    assert dragtable.published_points(parse_case(COARSE_CYLINDER.replace("draft = 0.28", "draft = 0.2"), "m.toml")) == []
