@@ -95,7 +95,7 @@ class Waves:
     """Regular waves: height [m], period [s]; RAO period range [s]; the SPH wave tank's
     numerics: sph_coefh (h = sph_coefh sqrt(2) dp) and sph_alpha (artificial viscosity), chosen
     for low wave damping along the tank (docs/waves.md, "Numerics"); absorption: the paddle's
-    active absorption [WV-2] (default on)."""
+    active absorption [WV-2] (experimental, default off)."""
     height: float
     period: float
     rao_period_start: float
@@ -103,7 +103,7 @@ class Waves:
     rao_n: int
     sph_coefh: float = 2.0
     sph_alpha: float = 0.0
-    absorption: bool = True
+    absorption: bool = False
 
 
 @dataclass(frozen=True)
@@ -125,7 +125,7 @@ _ADDED_FIELDS = {("forced_heave", "wall_force"): "pair", ("forced_heave", "body_
                  ("forced_heave", "axi_axis_alpha"): 0.01,
                  ("forced_heave", "dissipation_coefsound"): 0.0,
                  ("waves", "sph_coefh"): 2.0, ("waves", "sph_alpha"): 0.0,
-                 ("waves", "absorption"): True}   # see Case.hash; the waves run key carries absorption
+                 ("waves", "absorption"): False}   # see Case.hash; the waves run key carries absorption
 
 
 @dataclass(frozen=True)
@@ -405,7 +405,7 @@ def parse_case(text: str, fname: str = "<case>", base_dir=None) -> Case:
     # h/dp from 1.41 to 3.5 (docs/waves.md, "Numerics": at 1.0 a wave decays 10-20 % a wavelength)
     wave_coefh = s.number("sph_coefh", 2.0, ge=1.0, le=2.5)
     wave_alpha = s.number("sph_alpha", 0.0, ge=0, le=1)
-    absorption = s.boolean("absorption", True)
+    absorption = s.boolean("absorption", False)
     s.finish()
     waves = Waves(height, period, rs, re_, rn, wave_coefh, wave_alpha, absorption)
 

@@ -175,7 +175,7 @@ def decay(case, dim, offset, dp, d_over_dp, n_periods, b_pto, coulomb, spring, m
 @click.option("--checkpoint-every", type=float, default=None, metavar="SECONDS",
               help="Wall time between checkpoints of the run, with --out (default 600).")
 @click.option("--absorption/--no-absorption", default=None,
-              help="Active absorption at the paddle [WV-2] (default: case waves.absorption, on).")
+              help="Active absorption at the paddle [WV-2], experimental (default: case waves.absorption, off).")
 @click.option("--body", is_flag=True, help="Also run the flume with the case's body floating in heave (its 2D section).")
 @body_options("With --body: ", " per m", "the displaced mass of the section")
 @click.option("-q", "--quiet", is_flag=True, help="No progress line.")

@@ -41,7 +41,7 @@ class Flume:
     settings: sph.SolverSettings
     particles: sph.ParticleSet
     ramp_periods: float
-    absorption: bool = True    # active absorption at the paddle [WV-2], reading gauge "absorber"
+    absorption: bool = False   # active absorption at the paddle [WV-2], reading gauge "absorber"
 
     @property
     def wavelength(self):
