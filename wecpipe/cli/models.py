@@ -8,6 +8,12 @@ import click
 from ..errors import InputError
 from . import _coeffs, _emit_json, _load, _say, bem_option, case_argument, cli, output_options
 
+cd_option = click.option(
+    "--cd", default=None,
+    help="Drag: a constant Cd, 'table' (the case's [drag] Cd(KC) table) or a drag table file "
+         "(.toml) (default: the case's [drag] table if any, and body.drag_coefficient).")
+
+
 @cli.command()
 @case_argument
 @click.option("--periods", default=None, help="START:STOP:N [s]: show the coefficients at these periods (cubic spline).")
@@ -65,9 +71,7 @@ def bem(case, periods, export, no_cache, bem_file, out, as_json, verbose):
 @cli.command()
 @case_argument
 @click.option("--height", type=float, default=None, help="Wave height H [m] (default: case waves.height).")
-@click.option("--cd", default=None,
-              help="Drag: a constant Cd, 'table' (the case's [drag] Cd(KC) table) or a drag table file "
-                   "(.toml) (default: the case's [drag] table if any, and body.drag_coefficient).")
+@cd_option
 @click.option("--periods", default=None, help="START:STOP:N wave periods [s] (default: from the case).")
 @click.option("--b-pto", type=float, default=None, help="Linear PTO damping [N s/m] (default: case pto.damping).")
 @click.option("--method", "methods", default="fd", show_default=True, help="fd, td or fd,td.")
@@ -140,9 +144,7 @@ def _write_rao(c, result, out, as_json):
 @click.option("--period", type=float, default=None, help="Wave period T [s] (default: case waves.period).")
 @click.option("--pto", type=click.Choice(["linear", "coulomb"]), default=None,
               help="PTO kind (default: case pto.kind).")
-@click.option("--cd", default=None,
-              help="Drag: a constant Cd, 'table' (the case's [drag] Cd(KC) table) or a drag table file "
-                   "(.toml) (default: the case's [drag] table if any, and body.drag_coefficient).")
+@cd_option
 @click.option("--range", "rng", default=None,
               help="START:STOP:N of the PTO setting: damping [N s/m] (linear) or force [N] (Coulomb).")
 @click.option("--method", "methods", default="fd", show_default=True, help="fd, td or fd,td.")
@@ -224,9 +226,7 @@ def _write_power(c, result, out, as_json):
 @click.option("--pto", type=click.Choice(["linear", "coulomb"]), default=None, help="PTO kind (default: case pto.kind).")
 @click.option("--b-pto", type=float, default=None,
               help="PTO damping [N s/m] (linear) or Coulomb force [N] (default: case pto.damping).")
-@click.option("--cd", default=None,
-              help="Drag: a constant Cd, 'table' (the case's [drag] Cd(KC) table) or a drag table file "
-                   "(.toml) (default: the case's [drag] table if any, and body.drag_coefficient).")
+@cd_option
 @click.option("--periods", "n_periods", type=int, default=None, help="Wave periods simulated (default: case).")
 @bem_option
 @output_options

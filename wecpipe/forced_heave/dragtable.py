@@ -5,8 +5,6 @@ from __future__ import annotations
 import math
 import os
 
-import numpy as np
-
 from .. import io
 from ..models import drag
 from .output import echo
@@ -111,10 +109,3 @@ def report(case, groups, ladders, out, as_json, command_line="", case_dir="."):
              f"with --cd {stem.with_suffix('.toml')}", as_json)
     return doc
 
-
-def points_arrays(points):
-    """kc, cd, total error bar (spread and resolution uncertainty added in quadrature)."""
-    kc = np.array([p["kc"] for p in points])
-    cd = np.array([p["cd"] for p in points])
-    err = np.array([math.hypot(p["spread"], p["resolution_uncertainty"] or 0.0) for p in points])
-    return kc, cd, err

@@ -229,8 +229,9 @@ def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33
             quarter, dim, dp_sweep, d_over_dp_sweep, bem_file, out, as_json, verbose):
     case = load_case(case_path)
     fh = case.forced_heave
-    for many, one, v in (("--amplitudes", "--amplitude", amplitude), ("--forcing-periods", "--period", period)):
-        if v is not None and (amplitudes if many == "--amplitudes" else forcing_periods) is not None:
+    for many, many_v, one, one_v in (("--amplitudes", amplitudes, "--amplitude", amplitude),
+                                     ("--forcing-periods", forcing_periods, "--period", period)):
+        if many_v is not None and one_v is not None:
             raise InputError(f"{many} and {one}: give one of them, not both")
     amps = _floats(amplitudes, "--amplitudes") if amplitudes is not None else [amplitude]
     pers = _floats(forcing_periods, "--forcing-periods") if forcing_periods is not None else [period]

@@ -94,21 +94,24 @@ class Hydro:
     def has_drag(self):
         return self.drag_factor > 0 and (self.drag_table is None or max(self.drag_table.cd) > 0)
 
-    def kc_of(self, s):
-        """KC = 2 pi |xi'| / D of a relative-velocity amplitude s = |v'| ([DC-2])."""
-        return 2 * np.pi * np.asarray(s, float) / (self.omega * self.diameter)
+    def kc_of(self, s, omega=None):
+        """KC = 2 pi |xi'| / D of a relative-velocity amplitude s = |v'| ([DC-2]); omega (default
+        self.omega) may carry extra axes to broadcast against s."""
+        w = self.omega if omega is None else omega
+        return 2 * np.pi * np.asarray(s, float) / (w * self.diameter)
 
-    def cd_of(self, s):
+    def cd_of(self, s, omega=None):
         """Cd at relative-velocity amplitude s: the table's at its KC, or None for a constant Cd."""
         if self.drag_table is None:
             return None
-        return self.drag_table.cd_at(self.kc_of(s), 2 * np.pi / self.omega)
+        w = self.omega if omega is None else omega
+        return self.drag_table.cd_at(self.kc_of(s, w), 2 * np.pi / w)
 
-    def kappa(self, s):
+    def kappa(self, s, omega=None):
         """kappa of [FD-4] at relative-velocity amplitude s (constant without a table)."""
         if self.drag_table is None:
             return self.drag_factor
-        return self.drag_factor * self.cd_of(s)
+        return self.drag_factor * self.cd_of(s, omega)
 
     def reactance(self):
         """X = omega (m + A33) - K33 / omega [N s/m]."""
@@ -229,8 +232,7 @@ def _drag_velocity_table(hydro: Hydro, b_pto, point_label):
     s_up = np.maximum(s_up, 1e-300) * (1 + 1e-12)
 
     def g(s, zz=zv, gg=g_abs, ww=w):
-        hy = _at(hydro, ww)
-        return s * np.abs(zz + hy.kappa(s) * s) - gg
+        return s * np.abs(zz + hydro.kappa(s, ww) * s) - gg
 
     n_grid = SCAN_PER_DECADE * SCAN_DECADES + 1
     grid = s_up[..., None] * np.logspace(-SCAN_DECADES, 0, n_grid)
@@ -254,14 +256,9 @@ def _drag_velocity_table(hydro: Hydro, b_pto, point_label):
         if np.all(hi - lo <= 1e-16 * hi):
             break
     s = hi
-    kap = hydro.kappa(s) if np.ndim(s) else hydro.kappa(np.asarray(s))
+    kap = hydro.kappa(s, w)
     v = (hydro.excitation + kap * s * v0) / (zv + kap * s)
     return v, v - v0, it, n_sol
-
-
-def _at(hydro, omega):
-    """hydro with omega reshaped (for the scan's extra axis); only kappa() reads it."""
-    return Hydro(omega, hydro.mass, 0.0, 0.0, 0.0, 0.0, 0.0, hydro.drag_factor, hydro.drag_table, hydro.diameter)
 
 
 def solve_linear(hydro: Hydro, pto_damping) -> FDSolution:

@@ -89,14 +89,18 @@ def curve_tag(cv):
     return f"{cv['method']}_cd" + ("table" if cv.get("drag_model") == "table" else f"{cv['cd']:g}")
 
 
-def drag_warnings(curves, settings, what):
+def _table_of(cds):
+    """The Cd(KC) table among the drag models of a sweep, or None."""
+    return next((c for c in cds if isinstance(c, DragTable)), None)
+
+
+def drag_warnings(curves, table, settings, what):
     """Lines for stderr: table KCs outside the table (ends held, [DC-2]) and points with
     several self-consistent motions."""
     lines = []
     for cv in curves:
         if cv.get("drag_model") != "table":
             continue
-        table = cv["_table"]
         out = table.outside(cv["kc"])
         if out:
             lo, hi = table.kc_range
@@ -121,11 +125,10 @@ def table_point(case, coeffs, omega, height, table, pto, setting):
     _, cds, kcs, it, ok = td.table_runs(case, coeffs, omega, height, table, pto, np.array([float(setting)]), sol.cd)
     info = {"drag_model": "table", "cd_fd": float(sol.cd[0]), "kc_fd": float(sol.kc[0]), "cd_td": float(cds[0]),
             "kc_td": float(kcs[0]), "td_iterations": it, "td_converged": ok}
-    curves = [{"method": "fd", "drag_model": "table", "_table": table, "kc": sol.kc,
+    curves = [{"method": "fd", "drag_model": "table", "kc": sol.kc,
                "several_solutions": np.flatnonzero(sol.solutions > 1).tolist()},
-              {"method": "td", "drag_model": "table", "_table": table, "kc": kcs, "td_converged": ok,
-               "td_iterations": it}]
-    return float(cds[0]), info, drag_warnings(curves, [setting], "PTO setting")
+              {"method": "td", "drag_model": "table", "kc": kcs, "td_converged": ok, "td_iterations": it}]
+    return float(cds[0]), info, drag_warnings(curves, table, [setting], "PTO setting")
 
 
 def _td_table(case, coeffs, omega, height, table, pto, settings, sol_fd):
@@ -161,11 +164,8 @@ def rao(case: Case, coeffs: HydroCoefficients, *, height, periods, pto_damping, 
                 xi = td.steady_amplitudes(case, coeffs, omega, height, None, pto="linear", setting=setting,
                                           runs=runs)
             curves.append({"method": method, **fields, "rao": np.abs(xi) / (0.5 * height),
-                           "amplitude": np.abs(xi), "phase_deg": np.degrees(np.angle(xi)),
-                           "_table": cd if isinstance(cd, DragTable) else None})
-    warnings = drag_warnings(curves, periods, "period")
-    for cv in curves:
-        del cv["_table"]
+                           "amplitude": np.abs(xi), "phase_deg": np.degrees(np.angle(xi))})
+    warnings = drag_warnings(curves, _table_of(cds), periods, "period")
     return {"case": case.name, "height": height, "damping": float(pto_damping), "period": periods,
             "curves": curves, "interpolation": coeffs.interpolation, "bem_source": coeffs.source,
             "warnings": warnings}
@@ -227,11 +227,9 @@ def power_sweep(case: Case, coeffs: HydroCoefficients, *, height, period, pto, s
                 "power_at_formula": p_formula,
                 "damping_opt_argmax": x_max, "power_max": p_max,
                 "argmax_over_formula": x_max / formula if formula > 0 else None,
-                "stuck": stuck, "_table": cd if isinstance(cd, DragTable) else None,
+                "stuck": stuck,
             })
-    warnings = drag_warnings(curves, settings, "PTO setting")
-    for cv in curves:
-        del cv["_table"]
+    warnings = drag_warnings(curves, _table_of(cds), settings, "PTO setting")
     return {"case": case.name, "height": height, "period": float(period), "pto": pto,
             "damping": settings, "damping_units": "N s/m" if pto == "linear" else "N",
             "radiation_damping": float(coeffs.at(omega)[1]), "curves": curves,
