@@ -30,6 +30,11 @@ PYBIND11_MODULE(_core, m) {
 
     m.def("openmp_threads", []() { return omp_get_max_threads(); },
           "threads an SPH pass uses (OMP_NUM_THREADS, else the cores)");
+    // per calling thread (OpenMP's nthreads-var): a sweep's worker sets it for the runs it calls
+    m.def("set_openmp_threads", [](int n) {
+        if (n < 1) throw std::invalid_argument("set_openmp_threads: n must be >= 1");
+        omp_set_num_threads(n);
+    }, py::arg("n"), "threads for the SPH passes this thread starts from now on");
 
     py::class_<wec::PtoParams>(m, "PtoParams")
         .def(py::init<>())

@@ -97,6 +97,30 @@ def output_options(f):
     return f
 
 
+def sweep_options(f):
+    """--workers and --scheduler of a command that runs several independent simulations."""
+    f = click.option("--scheduler", default=None, metavar="ADDRESS",
+                     help="Run the points on the Dask scheduler at ADDRESS (tcp://host:8786); the case file and "
+                          "--out must be on a file system its workers share (docs/scale.md).")(f)
+    f = click.option("--workers", default="1", show_default=True, metavar="N|auto",
+                     help="Run the points on N local worker processes (auto: one per core), the cores shared "
+                          "among them; 1 runs them here one after another.")(f)
+    return f
+
+
+def sweep_settings(workers, scheduler):
+    """The runs.SweepSettings of --workers and --scheduler (checked)."""
+    from ..runs import SweepSettings, parse_workers
+    n = parse_workers(workers)
+    if scheduler is not None:
+        if not scheduler.strip():
+            raise InputError("--scheduler = '': give the scheduler's address, e.g. tcp://host:8786")
+        if str(workers).strip() != "1":
+            raise InputError(f"--workers = {workers} with --scheduler: the scheduler's cluster has its own "
+                             "workers; give one of them")
+    return SweepSettings(n, scheduler)
+
+
 def bem_option(f):
     return click.option("--bem-file", type=click.Path(path_type=Path), default=None,
                         help="Import coefficients (Capytaine .nc, or a NEMOH folder / .tec file) instead of solving.")(f)

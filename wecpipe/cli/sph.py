@@ -7,7 +7,7 @@ from pathlib import Path
 import click
 
 from ..errors import InputError
-from . import _emit_json, _say, bem_option, case_argument, cli, out_path, output_options
+from . import _emit_json, _say, bem_option, case_argument, cli, out_path, output_options, sweep_options, sweep_settings
 
 @cli.command()
 @click.argument("case", type=click.Path(dir_okay=False, path_type=Path))
@@ -90,11 +90,12 @@ def simulate(case, out, no_vtk, as_json, quiet, resume):
 @click.option("--checkpoint-every", type=float, default=None, metavar="SECONDS",
               help="Wall time between checkpoints of a run in progress, with --out (default 600: a crash "
                    "loses at most ten minutes; shorter on a machine that may be stopped without warning).")
+@sweep_options
 @bem_option
 @output_options
 def forced_heave(case, amplitude, period, dp, d_over_dp, alpha, inviscid, b33_source, n_periods, boundary, body_refine, remesh, quarter,
-                 dim, axisymmetric, dp_sweep, d_over_dp_sweep, amplitudes, forcing_periods, checkpoint_every, bem_file,
-                 out, as_json, verbose):
+                 dim, axisymmetric, dp_sweep, d_over_dp_sweep, amplitudes, forcing_periods, checkpoint_every, workers,
+                 scheduler, bem_file, out, as_json, verbose):
     """SPH forced-heave test: added mass A33, radiation damping B33 and drag coefficient Cd
     from the Fourier analysis of the fluid force (docs/method.md section 6), with per-period spread.
 
@@ -111,7 +112,7 @@ def forced_heave(case, amplitude, period, dp, d_over_dp, alpha, inviscid, b33_so
                   body_refine=body_refine, remesh=remesh, quarter=quarter, dim=dim, dp_sweep=dp_sweep,
                   d_over_dp_sweep=d_over_dp_sweep, amplitudes=amplitudes, forcing_periods=forcing_periods,
                   checkpoint_every=checkpoint_every, bem_file=bem_file, out=out,
-                  as_json=as_json, verbose=verbose)
+                  as_json=as_json, verbose=verbose, sweep=sweep_settings(workers, scheduler))
 
 
 def body_options(prefix, per, mass_default):

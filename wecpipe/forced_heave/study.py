@@ -38,8 +38,9 @@ def _floats(text, option):
     return vals
 
 
-def one_run(case, fs, alpha, periods, out, tag, as_json, verbose, checkpoint_every=None):
-    """Run (or read back) one SPH forced-heave run; returns (series dict, from_cache)."""
+def one_run(case, fs, alpha, periods, out, tag, as_json, verbose, checkpoint_every=None, live=True):
+    """Run (or read back) one SPH forced-heave run; returns (series dict, from_cache). live: a
+    progress line on stderr (not on a sweep's workers, whose output is shown when they finish)."""
     key = store.run_key(case, fs, alpha, periods)
     path = out / f"{case.name}_fh_{tag}.h5" if out else None
     if path is not None:
@@ -66,7 +67,7 @@ def one_run(case, fs, alpha, periods, out, tag, as_json, verbose, checkpoint_eve
     fs_run = dataclasses.replace(fs, settings=dataclasses.replace(fs.settings, alpha=store.applied_alpha(case, alpha)))
     saver = (lambda st: store.save_checkpoint(ckpt, key, st)) if ckpt is not None else None
     try:
-        r = experiment.run(fs_run, periods, progress=progress, resume=resume, checkpoint=saver,
+        r = experiment.run(fs_run, periods, progress=progress if live else None, resume=resume, checkpoint=saver,
                            checkpoint_every=store.CHECKPOINT_EVERY if checkpoint_every is None else checkpoint_every)
     except RuntimeError as exc:
         click.echo("", err=True)
@@ -153,7 +154,7 @@ def _announce(case, fs, periods, b33_bem, as_json):
 
 
 def _run_point(case, fs, *, visc_alpha, b33_source, bem_at, periods, n_analysis, out, as_json, verbose,
-               checkpoint_every):
+               checkpoint_every, live=True):
     """One forced-heave point (one resolution, amplitude and period): its runs, analysis and files."""
     a33_bem, b33_bem = bem_at.get(round(fs.omega, 12), (None, None))
     d_dp = case.body.diameter / fs.dp
@@ -167,7 +168,7 @@ def _run_point(case, fs, *, visc_alpha, b33_source, bem_at, periods, n_analysis,
     tag += point
     main_tag = tag + ("_inviscid" if visc_alpha == 0 else f"_alpha{visc_alpha:g}")
     series, snap, path = one_run(case, fs, visc_alpha, periods, out, main_tag, as_json, verbose,
-                                  checkpoint_every)
+                                  checkpoint_every, live)
     b33_for_cd = None
     inv_series = None
     if visc_alpha > 0:
@@ -175,7 +176,7 @@ def _run_point(case, fs, *, visc_alpha, b33_source, bem_at, periods, n_analysis,
             b33_for_cd = b33_bem
         else:
             inv_series, _, inv_path = one_run(case, fs, 0.0, periods, out, tag + "_inviscid", as_json, verbose,
-                                                  checkpoint_every)
+                                              checkpoint_every, live)
             fit_inv, co_inv = analyse_series(case, fs, inv_series, n_analysis, None)
             b33_for_cd = co_inv.radiation_damping
             if out:
@@ -224,9 +225,37 @@ def _run_point(case, fs, *, visc_alpha, b33_source, bem_at, periods, n_analysis,
     return row
 
 
+def _point_task(case_path, setup_kw, run_kw):
+    """One point of a sweep on a Dask worker: the case read and the point set up there (the same
+    deterministic set-up as here), then run as _run_point, without the live progress line."""
+    case = load_case(case_path)
+    return _run_point(case, geometry.setup(case, **setup_kw), live=False, **run_kw)
+
+
+def _run_all(case_path, case, setups, run_kw, sweep):
+    """Every point of the study (sweep: runs.SweepSettings), in order; the rows of those that
+    finished, and a SimulationError naming the others once the rows' files are written."""
+    from .. import runs
+    points = []
+    for kw, fs in setups:
+        label = f"D/dp {case.body.diameter / fs.dp:.4g}{point_tag(case, fs)}"
+        if sweep.in_process:
+            points.append(runs.Point(label, _run_point, (case, fs), run_kw))
+        else:
+            points.append(runs.Point(label, _point_task, (os.path.abspath(case_path), kw, run_kw)))
+    outcomes = runs.run_points(points, workers=sweep.workers, scheduler=sweep.scheduler)
+    failed = [o for o in outcomes if not o.ok]
+    error = None
+    if failed:
+        error = SimulationError(f"{len(failed)} of {len(outcomes)} points failed ("
+                                + "; ".join(f"{o.label}: {o.error}" for o in failed)
+                                + "); the others' results are written")
+    return [o.value for o in outcomes if o.ok], error
+
+
 def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33_source, n_periods, boundary,
             body_refine=None, remesh=None, checkpoint_every=None, amplitudes=None, forcing_periods=None,
-            quarter, dim, dp_sweep, d_over_dp_sweep, bem_file, out, as_json, verbose):
+            quarter, dim, dp_sweep, d_over_dp_sweep, bem_file, out, as_json, verbose, sweep=None):
     case = load_case(case_path)
     fh = case.forced_heave
     for many, many_v, one, one_v in (("--amplitudes", amplitudes, "--amplitude", amplitude),
@@ -280,13 +309,17 @@ def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33
     for a in amps:
         for t in pers:
             for kind, v in resolutions:
-                kw = {"dp": v} if kind == "dp" else {"d_over_dp": v}
-                setups.append(geometry.setup(case, dim=dim, quarter=quarter, amplitude=a, period=t,
-                                             boundary=boundary, body_refine=body_refine, remesh=remesh, **kw))
-    bem_at = _bem_at(case, setups, dim, bem_file, needed=b33_source == "bem" and not inviscid)
-    rows = [_run_point(case, fs, visc_alpha=visc_alpha, b33_source=b33_source, bem_at=bem_at, periods=periods,
-                       n_analysis=n_analysis, out=out, as_json=as_json, verbose=verbose,
-                       checkpoint_every=checkpoint_every) for fs in setups]
+                kw = dict(dim=dim, quarter=quarter, amplitude=a, period=t, boundary=boundary,
+                          body_refine=body_refine, remesh=remesh, **({"dp": v} if kind == "dp" else {"d_over_dp": v}))
+                setups.append((kw, geometry.setup(case, **kw)))
+    bem_at = _bem_at(case, [fs for _, fs in setups], dim, bem_file, needed=b33_source == "bem" and not inviscid)
+    run_kw = dict(visc_alpha=visc_alpha, b33_source=b33_source, bem_at=bem_at, periods=periods,
+                  n_analysis=n_analysis, out=out, as_json=as_json, verbose=verbose, checkpoint_every=checkpoint_every)
+    from ..runs import SweepSettings
+    rows, failed = _run_all(case_path, case, setups, run_kw, sweep or SweepSettings())
+    if not rows:
+        raise failed
+    setups = [fs for _, fs in setups]
     per = "" if setups[0].three_dimensional_force else " per m"
     groups = {}
     for r in rows:   # one resolution ladder per amplitude and period
@@ -315,6 +348,8 @@ def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33
             if drag_table is not None:
                 doc["drag_table"] = drag_table
         click.echo(json.dumps(io.to_jsonable(doc)))
+    if failed:
+        raise failed
 
 
 def _bem_at(case, setups, dim, bem_file, needed):

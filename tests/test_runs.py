@@ -1,0 +1,93 @@
+"""Sweeps on Dask workers (wecpipe.runs): the same numbers as in this process, in the sweep's
+order, failures retried once and then reported while the rest go on, a worker that dies retried,
+and an existing scheduler by address."""
+import json
+import os
+from pathlib import Path
+
+import pytest
+from click.testing import CliRunner
+
+from wecpipe.cli import cli
+from wecpipe.errors import InputError
+from wecpipe.runs import Point, SweepSettings, parse_workers, run_points, threads_per_run
+
+
+def square(x):
+    print(f"square of {x}")
+    if x == 3:
+        raise RuntimeError("three is refused")
+    return x * x
+
+
+def dies_once(marker):
+    """Kills its worker process the first time (the marker file does not exist yet)."""
+    marker = Path(marker)
+    if not marker.exists():
+        marker.write_text("died")
+        os._exit(1)
+    return "second life"
+
+
+def test_workers_option_and_threads():
+    assert parse_workers("3") == 3 and parse_workers(" auto ") == max(1, os.cpu_count() or 1)
+    for bad in ("0", "-2", "two", "1.5", ""):
+        with pytest.raises(InputError, match="--workers"):
+            parse_workers(bad)
+    assert threads_per_run(2, cpus=16) == 8 and threads_per_run(3, cpus=2) == 1
+    assert SweepSettings().in_process and not SweepSettings(2).in_process
+    assert not SweepSettings(1, "tcp://x:1").in_process
+
+
+def test_points_come_back_in_order_and_a_failure_does_not_stop_the_rest(capsys):
+    out = run_points([Point(f"p{i}", square, (i,)) for i in range(5)], workers=2)
+    assert [o.label for o in out] == [f"p{i}" for i in range(5)]
+    assert [o.value for o in out] == [0, 1, 4, None, 16]
+    assert out[3].error == "RuntimeError: three is refused" and all(o.ok for i, o in enumerate(out) if i != 3)
+    captured = capsys.readouterr()
+    # each finished point's lines are shown here; the refused one ran twice (its retry) and is reported
+    assert all(f"square of {i}" in captured.out for i in (0, 1, 2, 4))
+    assert "p3 failed: RuntimeError: three is refused" in captured.err
+
+
+def test_a_worker_that_dies_is_replaced_and_its_point_rerun(tmp_path):
+    out = run_points([Point("dies", dies_once, (str(tmp_path / "marker"),))], workers=2)
+    assert out[0].ok and out[0].value == "second life"
+
+
+def test_an_existing_scheduler_by_address(monkeypatch):
+    from distributed import LocalCluster
+    from wecpipe.runs import sweep
+    monkeypatch.setattr(sweep, "CONNECT_TIMEOUT", "1s")
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        out = run_points([Point(f"p{i}", square, (i,)) for i in (4, 5)], scheduler=cluster.scheduler_address)
+    assert [o.value for o in out] == [16, 25]
+    with pytest.raises(InputError, match="--scheduler"):
+        run_points([Point("p", square, (1,))], scheduler="tcp://127.0.0.1:9")   # nothing listens on port 9
+
+
+@pytest.mark.slow
+def test_a_forced_heave_sweep_on_two_workers_gives_the_serial_numbers(tmp_path):
+    # four resolutions of the small 2D section: on two worker processes (one OpenMP thread each)
+    # the coefficients are the serial run's to round-off. Tolerance 1e-6 relative: the thread count
+    # changes the order of the force sums, which measured 3e-8 to 3e-7 relative after two periods;
+    # a point run with other settings moves them by 1e-3 or more.
+    from test_forced_heave import section
+    case = section(tmp_path, periods=2, analysis=1)
+    args = ["forced-heave", str(case), "--dim", "2", "--inviscid", "--json", "--dp-sweep"]
+    par = CliRunner().invoke(cli, [*args, "0.02,0.0195,0.019,0.0185", "--workers", "2", "--out", str(tmp_path / "par")])
+    assert par.exit_code == 0, par.output
+    b = json.loads(par.stdout)["runs"]
+    assert [r["dp"] for r in b] == [0.02, 0.0195, 0.019, 0.0185]   # the sweep's order
+    serial = CliRunner().invoke(cli, [*args, "0.02,0.0185"])   # the first and last point, here
+    assert serial.exit_code == 0, serial.output
+    a = json.loads(serial.stdout)["runs"]
+    for ra, rb in zip(a, (b[0], b[3])):
+        for k in ("added_mass", "radiation_damping"):
+            assert rb[k] == pytest.approx(ra[k], rel=1e-6), (ra["dp"], k)
+    assert "sweep: 4/4 points" in par.stderr
+    # the finished points are read back, not rerun, by the same sweep again
+    again = CliRunner().invoke(cli, [*args, "0.02,0.0195,0.019,0.0185", "--workers", "2", "--out", str(tmp_path / "par")])
+    assert again.exit_code == 0 and again.stderr.count("not repeated") == 4
+    bad = CliRunner().invoke(cli, [*args, "0.02", "--workers", "2", "--scheduler", "tcp://127.0.0.1:9"])
+    assert bad.exit_code == 2 and "--workers = 2 with --scheduler" in bad.output

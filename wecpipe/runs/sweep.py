@@ -1,0 +1,201 @@
+"""Sweeps of independent runs: in this process one after another, or on Dask workers (a
+LocalCluster of --workers processes, or an existing scheduler by address).
+
+Each point is a call fn(*args, **kwargs) of a module-level function, so that a worker on
+another machine can import it. On a worker the call's printed lines are captured and shown
+here, point by point in the sweep's order, once the point is done; its OpenMP threads are set
+for the call (the cores divided among the workers of its machine). A point that raises is
+retried once (Dask's retries, which also cover a worker that dies), then reported as failed
+while the others go on. Results come back in the order of the points, whatever order they
+finish in.
+"""
+from __future__ import annotations
+
+import contextlib
+import io as _io
+import logging
+import math
+import os
+import sys
+import time
+from dataclasses import dataclass, field
+
+from ..errors import InputError
+
+RETRIES = 1   # a failed point is run once more before it is reported
+CONNECT_TIMEOUT = "10s"   # how long --scheduler's address may take to answer
+
+
+@dataclass
+class Point:
+    """One independent run: fn(*args, **kwargs), fn importable by name on a worker."""
+    label: str
+    fn: object
+    args: tuple = ()
+    kwargs: dict = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class SweepSettings:
+    """Where a sweep's points run: `workers` local processes (1: in this process) or the Dask
+    scheduler at `scheduler`."""
+    workers: int = 1
+    scheduler: str | None = None
+
+    @property
+    def in_process(self):
+        return self.scheduler is None and self.workers <= 1
+
+
+@dataclass
+class Outcome:
+    label: str
+    value: object = None
+    error: str | None = None   # one line: the failure of the last attempt
+
+    @property
+    def ok(self):
+        return self.error is None
+
+
+def parse_workers(text):
+    """--workers: a whole number >= 1 or 'auto' (one worker per core); returns an int."""
+    s = str(text).strip().lower()
+    if s == "auto":
+        return max(1, os.cpu_count() or 1)
+    try:
+        n = int(s)
+    except ValueError:
+        n = 0
+    if n < 1 or n > 1024:
+        raise InputError(f"--workers = {text!r}: must be a whole number from 1 to 1024, or auto")
+    return n
+
+
+def threads_per_run(workers_on_host, cpus=None):
+    """OpenMP threads for each of `workers_on_host` concurrent runs on a machine of `cpus` cores,
+    so that together they do not oversubscribe it (at least 1)."""
+    cpus = cpus or os.cpu_count() or 1
+    return max(1, cpus // max(1, workers_on_host))
+
+
+def _remote_call(fn, args, kwargs, workers_on_host):
+    """What a worker runs: the point with its threads set and its printed lines captured.
+    Returns (value, stdout text, stderr text)."""
+    from .. import _core
+    _core.set_openmp_threads(threads_per_run(workers_on_host))
+    out, err = _io.StringIO(), _io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        value = fn(*args, **kwargs)
+    return value, out.getvalue(), err.getvalue()
+
+
+def _echo_captured(text, stream):
+    """A worker's captured lines, without the carriage-return progress lines of a live run."""
+    for line in text.splitlines():
+        line = line.split("\r")[-1].rstrip()
+        if line.strip():
+            print(line, file=stream)
+    stream.flush()
+
+
+def _one_line(exc):
+    msg = str(exc).strip().splitlines()
+    return f"{type(exc).__name__}: {msg[-1]}" if msg else type(exc).__name__
+
+
+def run_points(points, *, workers=1, scheduler=None, progress=True):
+    """Run every point; returns one Outcome per point in the points' order.
+
+    workers 1 with no scheduler: in this process, one after another, the output live; a
+    failing point's exception propagates when it is the only point, and is reported (and the
+    rest go on) otherwise. Otherwise on Dask: `scheduler` an address ('tcp://host:8786') or
+    None for a LocalCluster of `workers` processes. KeyboardInterrupt propagates in both cases
+    (each run's checkpoint holds its state)."""
+    if SweepSettings(workers, scheduler).in_process:
+        return _run_here(points)
+    return _run_dask(points, workers, scheduler, progress)
+
+
+def _run_here(points):
+    from ..errors import ConvergenceError, SimulationError
+    outcomes = []
+    for p in points:
+        try:
+            outcomes.append(Outcome(p.label, p.fn(*p.args, **p.kwargs)))
+        except (SimulationError, ConvergenceError) as exc:
+            if len(points) == 1:
+                raise
+            print(f"{p.label}: failed: {exc}", file=sys.stderr)
+            outcomes.append(Outcome(p.label, error=str(exc)))
+    return outcomes
+
+
+@contextlib.contextmanager
+def _client(workers, scheduler):
+    """A Dask client on the scheduler at `scheduler`, or on a LocalCluster of `workers` one-thread
+    processes started here (and stopped on the way out)."""
+    from distributed import Client, LocalCluster
+    logging.getLogger("distributed").setLevel(logging.ERROR)
+    if scheduler is not None:
+        try:
+            client = Client(scheduler, timeout=CONNECT_TIMEOUT)
+        except (OSError, TimeoutError) as exc:
+            raise InputError(f"--scheduler = {scheduler!r}: no Dask scheduler answered there ({exc})") from None
+        with client:
+            yield client
+        return
+    with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=_dashboard(),
+                      silence_logs=logging.CRITICAL) as cluster, Client(cluster) as client:
+        if client.dashboard_link and _dashboard():
+            print(f"Dask dashboard: {client.dashboard_link}", file=sys.stderr)
+        yield client
+
+
+def _dashboard():
+    """':0' (any free port) where Dask's dashboard can run (it needs bokeh), else None."""
+    try:
+        import bokeh  # noqa: F401
+    except ImportError:
+        return None
+    return ":0"
+
+
+def _per_host(client):
+    """Worker processes per machine of the cluster ({host: count})."""
+    hosts = {}
+    for w in client.scheduler_info(n_workers=-1)["workers"].values():
+        hosts[w["host"]] = hosts.get(w["host"], 0) + 1
+    return hosts
+
+
+def _run_dask(points, workers, scheduler, progress):
+    from distributed import as_completed
+    outcomes = [None] * len(points)
+    with _client(workers, scheduler) as client:
+        hosts = _per_host(client)
+        n_on_host = max(hosts.values()) if hosts else 1   # a conservative share where hosts differ
+        t0 = time.monotonic()
+        futures = {client.submit(_remote_call, p.fn, p.args, p.kwargs, n_on_host, key=f"wecpipe-{i}-{p.label}",
+                                 retries=RETRIES, pure=False): i for i, p in enumerate(points)}
+        if progress:
+            print(f"sweep: {len(points)} points on {sum(hosts.values())} Dask workers", file=sys.stderr)
+        done = 0
+        for fut in as_completed(futures):
+            i = futures[fut]
+            try:
+                value, out, err = fut.result()
+                outcomes[i] = Outcome(points[i].label, value)
+                status = "done"
+            except Exception as exc:   # the point's own failure, after its retry
+                outcomes[i] = Outcome(points[i].label, error=_one_line(exc))
+                out, err, status = "", "", f"failed: {outcomes[i].error}"
+            _echo_captured(out, sys.stdout)
+            _echo_captured(err, sys.stderr)
+            done += 1
+            if progress:
+                el = time.monotonic() - t0
+                eta = el / done * (len(points) - done)
+                print(f"sweep: {done}/{len(points)} points, {points[i].label} {status}; {el:.0f} s elapsed"
+                      + (f", ETA {eta:.0f} s" if done < len(points) and math.isfinite(eta) else ""), file=sys.stderr)
+    return outcomes
