@@ -86,8 +86,48 @@ def test_a_forced_heave_sweep_on_two_workers_gives_the_serial_numbers(tmp_path):
         for k in ("added_mass", "radiation_damping"):
             assert rb[k] == pytest.approx(ra[k], rel=1e-6), (ra["dp"], k)
     assert "sweep: 4/4 points" in par.stderr
-    # the finished points are read back, not rerun, by the same sweep again
+    st = CliRunner().invoke(cli, ["status", str(tmp_path / "par"), "--json"])
+    assert json.loads(st.stdout)["counts"] == {"done": 4, "running": 0, "stopped": 0, "failed": 0, "incomplete": 0}
+    # the same sweep again reads the finished points back and reruns only the one whose file
+    # was cut short
+    cut = tmp_path / "par" / "section2d_fh_2d_dodp10.26_q_inviscid.h5"
+    cut.write_bytes(cut.read_bytes()[:2000])
     again = CliRunner().invoke(cli, [*args, "0.02,0.0195,0.019,0.0185", "--workers", "2", "--out", str(tmp_path / "par")])
-    assert again.exit_code == 0 and again.stderr.count("not repeated") == 4
+    assert again.exit_code == 0 and again.stderr.count("not repeated") == 3
+    assert json.loads(again.stdout)["runs"][1]["added_mass"] == pytest.approx(b[1]["added_mass"], rel=1e-12)
     bad = CliRunner().invoke(cli, [*args, "0.02", "--workers", "2", "--scheduler", "tcp://127.0.0.1:9"])
     assert bad.exit_code == 2 and "--workers = 2 with --scheduler" in bad.output
+
+
+class _Sim:
+    def __init__(self, t, steps=10):
+        self.time, self.steps = t, steps
+
+
+def test_status_of_a_folder_tells_running_stopped_failed_and_incomplete_runs(tmp_path, monkeypatch):
+    # the records a run keeps beside its result (wecpipe.io.records), read back by `wecpipe status`
+    from wecpipe.io import records
+    monkeypatch.setattr(records, "HEARTBEAT_EVERY", 0.0)
+    clock = [1000.0]
+    monkeypatch.setattr(records.time, "time", lambda: clock[0])
+    beat = records.heartbeat(tmp_path / "a.h5", t_end=4.0, inputs={"dp": 0.01})
+    beat(_Sim(1.0), 100.0, None)     # this attempt starts at t = 1 s (a resumed run)
+    clock[0] += 30.0
+    beat(_Sim(2.0), 100.0, None)     # 1 s simulated in 30 s: 2 s left take 60 s
+    records.heartbeat(tmp_path / "b.h5", t_end=1.0)(_Sim(0.5), 1.0, None)
+    records.mark_failed(tmp_path / "c.h5", "step 12: NaN density at particle 7")
+    (tmp_path / "d.h5").write_bytes(b"\x89HDF\r\n truncated")   # a file cut short: not a result
+    (tmp_path / ".e.checkpoint.h5").write_bytes(b"")
+    rows = {r["name"]: r for r in records.scan(tmp_path, now=clock[0] + 1.0)}
+    assert rows["a"]["status"] == "running" and rows["a"]["eta_s"] == pytest.approx(60.0)
+    assert rows["a"]["inputs"] == {"dp": 0.01}
+    assert rows["c"]["status"] == "failed" and "NaN density" in rows["c"]["error"]
+    assert rows["d"]["status"] == "incomplete" and rows["e"]["status"] == "stopped"
+    later = {r["name"]: r["status"] for r in records.scan(tmp_path, now=clock[0] + records.STALE_AFTER + 1)}
+    assert later["a"] == "stopped" and later["b"] == "stopped"   # no heartbeat for STALE_AFTER
+    records.mark_finished(tmp_path / "a.h5")
+    assert "a" not in {r["name"] for r in records.scan(tmp_path)}
+    r = CliRunner().invoke(cli, ["status", str(tmp_path), "--json"])
+    assert r.exit_code == 0 and json.loads(r.stdout)["counts"]["failed"] == 1
+    r = CliRunner().invoke(cli, ["status", str(tmp_path / "none")])
+    assert r.exit_code == 2 and "not a folder" in r.output

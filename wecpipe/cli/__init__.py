@@ -159,7 +159,7 @@ def _terminate(signum, frame):
     raise KeyboardInterrupt
 
 
-from . import models, sph  # noqa: E402,F401  (the commands register on the group)
+from . import models, runs, sph  # noqa: E402,F401  (the commands register on the group)
 
 
 def main():

@@ -93,11 +93,19 @@ def checkpointed(run, *, path, key, n, t_end, every, quiet, say, what):
         say(f"  continuing from the checkpoint at t = {resume['time']:.4g} s ({ckpt})")
     progress = progress_line(t_end, resume["time"] if resume is not None else 0.0)
     saver = (lambda st: save(ckpt, key, st)) if ckpt is not None else None
+    monitor = None if quiet else progress
+    if path is not None:   # its progress beside the result, for `wecpipe status`
+        from . import records as store
+        monitor = store.heartbeat(path, t_end, {"what": what}, inner=monitor)
     try:
-        r = run(progress=None if quiet else progress, resume=resume, checkpoint=saver, checkpoint_every=every)
+        r = run(progress=monitor, resume=resume, checkpoint=saver, checkpoint_every=every)
     except RuntimeError as exc:
         kept = f"; the last checkpoint stays in {ckpt}" if ckpt is not None and ckpt.exists() else ""
+        if path is not None:
+            store.mark_failed(path, exc, {"what": what})
         raise SimulationError(f"{what}: {exc}; no result was written{kept}") from None
+    if path is not None:
+        store.mark_finished(path)
     if not quiet:
         progress.finish()
     if r.interrupted:
