@@ -64,14 +64,22 @@ def one_run(case, fs, alpha, periods, out, tag, as_json, verbose, checkpoint_eve
         eta = (t_end - sim.time) * el / max(sim.time - t_start, 1e-12)
         click.echo(f"\r  {tag}: t = {sim.time:.3f} / {t_end:.3f} s, {rate:.0f} steps/s, ETA {eta:.0f} s   ",
                    err=True, nl=False)
+    live_progress = progress if live else None
+    if path is not None:   # its progress beside the result, for `wecpipe status`
+        from ..io import records as run_store
+        inputs = {"case": case.name, "dim": fs.dim_label, "dp": fs.dp, "d_over_dp": case.body.diameter / fs.dp,
+                  "amplitude": fs.amplitude, "period": 2 * math.pi / fs.omega, "alpha": alpha, "periods": periods}
+        live_progress = run_store.heartbeat(path, t_end, inputs, inner=live_progress)
     fs_run = dataclasses.replace(fs, settings=dataclasses.replace(fs.settings, alpha=store.applied_alpha(case, alpha)))
     saver = (lambda st: store.save_checkpoint(ckpt, key, st)) if ckpt is not None else None
     try:
-        r = experiment.run(fs_run, periods, progress=progress if live else None, resume=resume, checkpoint=saver,
+        r = experiment.run(fs_run, periods, progress=live_progress, resume=resume, checkpoint=saver,
                            checkpoint_every=store.CHECKPOINT_EVERY if checkpoint_every is None else checkpoint_every)
     except RuntimeError as exc:
         click.echo("", err=True)
         kept = f"; the last checkpoint stays in {ckpt}" if ckpt is not None and ckpt.exists() else ""
+        if path is not None:
+            run_store.mark_failed(path, exc, inputs)
         raise SimulationError(f"{tag}: {exc}; no result was written for this run{kept}"
                               + (" (earlier runs of a sweep stay)" if out else "")) from None
     click.echo("", err=True)
@@ -80,6 +88,8 @@ def one_run(case, fs, alpha, periods, out, tag, as_json, verbose, checkpoint_eve
             echo(f"  {tag}: stopped at t = {r.time[-1] if len(r.time) else 0.0:.4g} s; the state is saved in {ckpt} "
                  "and the same command continues from it", as_json)
         raise KeyboardInterrupt
+    if path is not None:
+        run_store.mark_finished(path)
     series = {"time": r.time, "force": r.force, "heave": r.heave, "velocity": r.velocity,
               "wall_time": r.wall_time, "steps": r.steps, "area_range": tuple(r.area_range),
               "split": r.split, "merged": r.merged, "particles_end": r.particles_end}
@@ -268,35 +278,9 @@ def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33
     # the geometry: --dim / --axisymmetric, else the case's forced_heave.dim ("2", "3" or "axi")
     dim = fh.dim if dim is None else dim
     dim = dim if dim == "axi" else int(dim)
-    if dp is not None and d_over_dp is not None:
-        raise InputError("--dp and --d-over-dp: give one of them, not both")
-    if checkpoint_every is not None and not (math.isfinite(checkpoint_every) and checkpoint_every >= 1.0):
-        raise InputError(f"--checkpoint-every = {checkpoint_every:g}: must be a number of seconds >= 1")
-    if checkpoint_every is not None and out is None:
-        raise InputError(f"--checkpoint-every = {checkpoint_every:g} without --out: a run saves its state only "
-                         "in its output folder; add --out DIR")
-    if remesh and dim != "axi":
-        raise InputError(f"--remesh with --dim {dim}: splitting and merging of rings is for --axisymmetric only "
-                         "(2D and 3D particles keep their area)")
-    if dp_sweep is not None and d_over_dp_sweep is not None:
-        raise InputError("--dp-sweep and --d-over-dp-sweep: give one of them, not both")
-    for option, v in (("--dp", dp), ("--d-over-dp", d_over_dp)):
-        if v is not None and not v > 0:   # also catches NaN
-            raise InputError(f"{option} = {v:g}: must be > 0")
-    if alpha is not None and not 0 <= alpha <= 1:
-        raise InputError(f"--alpha = {alpha:g}: must be in [0, 1]")
-    periods = fh.periods if n_periods is None else n_periods
-    n_analysis = min(fh.analysis_periods, periods - 1)
-    if periods < 2:
-        raise InputError(f"--periods = {periods}: must be >= 2 (the first period is the ramp)")
-    if dp_sweep is not None:
-        resolutions = [("dp", v) for v in _floats(dp_sweep, "--dp-sweep")]
-    elif d_over_dp_sweep is not None:
-        resolutions = [("d_over_dp", v) for v in _floats(d_over_dp_sweep, "--d-over-dp-sweep")]
-    elif dp is not None:
-        resolutions = [("dp", dp)]
-    else:
-        resolutions = [("d_over_dp", d_over_dp if d_over_dp is not None else fh.d_over_dp)]
+    periods, n_analysis = _check_options(fh, dim=dim, dp=dp, d_over_dp=d_over_dp, alpha=alpha, n_periods=n_periods,
+                                         remesh=remesh, checkpoint_every=checkpoint_every, out=out)
+    resolutions = _resolutions(fh, dp, d_over_dp, dp_sweep, d_over_dp_sweep)
     visc_alpha = 0.0 if inviscid else (fh.alpha if alpha is None else alpha)
     if b33_source is None:
         b33_source = "inviscid" if dim == 2 else "bem"
@@ -319,8 +303,53 @@ def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33
     rows, failed = _run_all(case_path, case, setups, run_kw, sweep or SweepSettings())
     if not rows:
         raise failed
-    setups = [fs for _, fs in setups]
-    per = "" if setups[0].three_dimensional_force else " per m"
+    per = "" if setups[0][1].three_dimensional_force else " per m"
+    table_line = _command_line(amplitudes, forcing_periods, resolutions, dim) if table else None
+    _report(case_path, case, rows, per, bem_at, table_line, out, as_json)
+    if failed:
+        raise failed
+
+
+def _check_options(fh, *, dim, dp, d_over_dp, alpha, n_periods, remesh, checkpoint_every, out):
+    """The options that do not depend on one another's values; returns (periods, analysis periods)."""
+    if dp is not None and d_over_dp is not None:
+        raise InputError("--dp and --d-over-dp: give one of them, not both")
+    if checkpoint_every is not None and not (math.isfinite(checkpoint_every) and checkpoint_every >= 1.0):
+        raise InputError(f"--checkpoint-every = {checkpoint_every:g}: must be a number of seconds >= 1")
+    if checkpoint_every is not None and out is None:
+        raise InputError(f"--checkpoint-every = {checkpoint_every:g} without --out: a run saves its state only "
+                         "in its output folder; add --out DIR")
+    if remesh and dim != "axi":
+        raise InputError(f"--remesh with --dim {dim}: splitting and merging of rings is for --axisymmetric only "
+                         "(2D and 3D particles keep their area)")
+    for option, v in (("--dp", dp), ("--d-over-dp", d_over_dp)):
+        if v is not None and not v > 0:   # also catches NaN
+            raise InputError(f"{option} = {v:g}: must be > 0")
+    if alpha is not None and not 0 <= alpha <= 1:
+        raise InputError(f"--alpha = {alpha:g}: must be in [0, 1]")
+    periods = fh.periods if n_periods is None else n_periods
+    if periods < 2:
+        raise InputError(f"--periods = {periods}: must be >= 2 (the first period is the ramp)")
+    return periods, min(fh.analysis_periods, periods - 1)
+
+
+def _resolutions(fh, dp, d_over_dp, dp_sweep, d_over_dp_sweep):
+    """The study's resolutions as ("dp" | "d_over_dp", value) pairs, from the options or the case."""
+    if dp_sweep is not None and d_over_dp_sweep is not None:
+        raise InputError("--dp-sweep and --d-over-dp-sweep: give one of them, not both")
+    if dp_sweep is not None:
+        return [("dp", v) for v in _floats(dp_sweep, "--dp-sweep")]
+    if d_over_dp_sweep is not None:
+        return [("d_over_dp", v) for v in _floats(d_over_dp_sweep, "--d-over-dp-sweep")]
+    if dp is not None:
+        return [("dp", dp)]
+    return [("d_over_dp", d_over_dp if d_over_dp is not None else fh.d_over_dp)]
+
+
+def _report(case_path, case, rows, per, bem_at, table_line, out, as_json):
+    """The study's summary: a Richardson ladder (lines, figure, JSON) per amplitude and period,
+    the Cd(KC) table of an amplitude study (table_line: its options, None otherwise), and the
+    JSON document on stdout with --json."""
     groups = {}
     for r in rows:   # one resolution ladder per amplitude and period
         groups.setdefault((r["amplitude"], r["period"]), []).append(r)
@@ -333,23 +362,22 @@ def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33
             _write_ladder(case, grp, ladders[(a, t)], bem_at, out, "" if len(groups) == 1 else grp[0]["point_tag"],
                           as_json)
     drag_table = None
-    if table:
+    if table_line is not None:
         from . import dragtable
-        drag_table = dragtable.report(case, groups, ladders, out, as_json, command_line=_command_line(
-            amplitudes, forcing_periods, resolutions, dim), case_dir=os.path.dirname(os.path.abspath(case_path)))
-    if as_json:
-        if len(rows) == 1 and not table:
-            doc = rows[0]
-        else:
-            doc = {"runs": rows}
-            rich = ladders[next(iter(ladders))] if len(ladders) == 1 else None
-            if rich:
-                doc["richardson"] = rich
-            if drag_table is not None:
-                doc["drag_table"] = drag_table
-        click.echo(json.dumps(io.to_jsonable(doc)))
-    if failed:
-        raise failed
+        drag_table = dragtable.report(case, groups, ladders, out, as_json, command_line=table_line,
+                                      case_dir=os.path.dirname(os.path.abspath(case_path)))
+    if not as_json:
+        return
+    if len(rows) == 1 and table_line is None:
+        doc = rows[0]
+    else:
+        doc = {"runs": rows}
+        rich = ladders[next(iter(ladders))] if len(ladders) == 1 else None
+        if rich:
+            doc["richardson"] = rich
+        if drag_table is not None:
+            doc["drag_table"] = drag_table
+    click.echo(json.dumps(io.to_jsonable(doc)))
 
 
 def _bem_at(case, setups, dim, bem_file, needed):
