@@ -41,7 +41,9 @@ case "$job" in
     .venv/bin/wecpipe rao cases/cylinder2.toml --height 0.08 --b-pto 0 --out results/cylinder2
     ;;
   test)
-    .venv/bin/python -m pytest -q --durations=15 tests
+    # one pytest-xdist worker per core, each on one OpenMP thread (tests/conftest.py); a test
+    # file's tests stay on one worker, so its module fixtures run once
+    .venv/bin/python -m pytest -q -n auto --dist loadfile --durations=15 tests
     ;;
   *)
     echo "usage: bash scripts/setup.sh run|test" >&2; exit 2 ;;

@@ -1,6 +1,11 @@
 """Shared fixtures: coarse BEM solves (seconds), cached in a per-session folder."""
 import os
 
+# Run by pytest-xdist (-n N), each worker process runs its SPH on one OpenMP thread: N small runs
+# side by side use the cores better than one run on N threads. Set before the core loads.
+if "PYTEST_XDIST_WORKER" in os.environ:
+    os.environ.setdefault("OMP_NUM_THREADS", "1")
+
 import numpy as np
 import pytest
 
