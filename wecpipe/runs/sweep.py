@@ -154,11 +154,8 @@ def _client(workers, scheduler):
 
 def _dashboard():
     """':0' (any free port) where Dask's dashboard can run (it needs bokeh), else None."""
-    try:
-        import bokeh  # noqa: F401
-    except ImportError:
-        return None
-    return ":0"
+    import importlib.util
+    return ":0" if importlib.util.find_spec("bokeh") is not None else None
 
 
 def _per_host(client):
