@@ -249,17 +249,18 @@ def _run_all(case_path, case, setups, run_kw, sweep):
     points = []
     for kw, fs in setups:
         label = f"D/dp {case.body.diameter / fs.dp:.4g}{point_tag(case, fs)}"
+        cost = fs.counts["total"] * run_kw["periods"] * 2 * math.pi / fs.omega / fs.dp   # particles x steps, dt ~ dp
         if sweep.in_process:
-            points.append(runs.Point(label, _run_point, (case, fs), run_kw))
+            points.append(runs.Point(label, _run_point, (case, fs), run_kw, cost=cost))
         else:
-            points.append(runs.Point(label, _point_task, (os.path.abspath(case_path), kw, run_kw)))
+            points.append(runs.Point(label, _point_task, (os.path.abspath(case_path), kw, run_kw), cost=cost))
     outcomes = runs.run_points(points, workers=sweep.workers, scheduler=sweep.scheduler)
     failed = [o for o in outcomes if not o.ok]
     error = None
     if failed:
         error = SimulationError(f"{len(failed)} of {len(outcomes)} points failed ("
-                                + "; ".join(f"{o.label}: {o.error}" for o in failed)
-                                + "); the others' results are written")
+                                + "; ".join(f"{o.label}: {o.error}" for o in failed) + ")"
+                                + ("; the others' results are written" if len(failed) < len(outcomes) else ""))
     return [o.value for o in outcomes if o.ok], error
 
 

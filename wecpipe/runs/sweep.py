@@ -28,11 +28,13 @@ CONNECT_TIMEOUT = "10s"   # how long --scheduler's address may take to answer
 
 @dataclass
 class Point:
-    """One independent run: fn(*args, **kwargs), fn importable by name on a worker."""
+    """One independent run: fn(*args, **kwargs), fn importable by name on a worker; cost, in any
+    unit common to the sweep (particles times steps, say), sends the dearest points out first."""
     label: str
     fn: object
     args: tuple = ()
     kwargs: dict = field(default_factory=dict)
+    cost: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -173,8 +175,10 @@ def _run_dask(points, workers, scheduler, progress):
         hosts = _per_host(client)
         n_on_host = max(hosts.values()) if hosts else 1   # a conservative share where hosts differ
         t0 = time.monotonic()
-        futures = {client.submit(_remote_call, p.fn, p.args, p.kwargs, n_on_host, key=f"wecpipe-{i}-{p.label}",
-                                 retries=RETRIES, pure=False): i for i, p in enumerate(points)}
+        # dearest first (longest processing time first): the cheap points fill in at the end
+        order = sorted(range(len(points)), key=lambda i: -points[i].cost)
+        futures = {client.submit(_remote_call, points[i].fn, points[i].args, points[i].kwargs, n_on_host,
+                                 key=f"wecpipe-{i}-{points[i].label}", retries=RETRIES, pure=False): i for i in order}
         if progress:
             print(f"sweep: {len(points)} points on {sum(hosts.values())} Dask workers", file=sys.stderr)
         done = 0
