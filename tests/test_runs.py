@@ -3,6 +3,10 @@ order, failures retried once and then reported while the rest go on, a worker th
 and an existing scheduler by address."""
 import json
 import os
+import signal
+import subprocess
+import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -17,6 +21,8 @@ def square(x):
     print(f"square of {x}")
     if x == 3:
         raise RuntimeError("three is refused")
+    if x == 4:
+        time.sleep(1.0)   # long enough for the sweep to show its running points
     return x * x
 
 
@@ -39,8 +45,10 @@ def test_workers_option_and_threads():
     assert not SweepSettings(1, "tcp://x:1").in_process
 
 
-def test_points_come_back_in_order_and_a_failure_does_not_stop_the_rest(capsys):
-    out = run_points([Point(f"p{i}", square, (i,)) for i in range(5)], workers=2)
+def test_points_come_back_in_order_and_a_failure_does_not_stop_the_rest(capsys, monkeypatch):
+    from wecpipe.runs import sweep
+    monkeypatch.setattr(sweep, "WATCH_EVERY", 0.3)
+    out = run_points([Point(f"p{i}", square, (i,)) for i in range(5)], workers=2, watch=lambda: ["p4 still going"])
     assert [o.label for o in out] == [f"p{i}" for i in range(5)]
     assert [o.value for o in out] == [0, 1, 4, None, 16]
     assert out[3].error == "RuntimeError: three is refused" and all(o.ok for i, o in enumerate(out) if i != 3)
@@ -48,6 +56,7 @@ def test_points_come_back_in_order_and_a_failure_does_not_stop_the_rest(capsys):
     # each finished point's lines are shown here; the refused one ran twice (its retry) and is reported
     assert all(f"square of {i}" in captured.out for i in (0, 1, 2, 4))
     assert "p3 failed: RuntimeError: three is refused" in captured.err
+    assert "sweep:   p4 still going" in captured.err   # no point finished for WATCH_EVERY
 
 
 def test_a_worker_that_dies_is_replaced_and_its_point_rerun(tmp_path):
@@ -131,3 +140,26 @@ def test_status_of_a_folder_tells_running_stopped_failed_and_incomplete_runs(tmp
     assert r.exit_code == 0 and json.loads(r.stdout)["counts"]["failed"] == 1
     r = CliRunner().invoke(cli, ["status", str(tmp_path / "none")])
     assert r.exit_code == 2 and "not a folder" in r.output
+
+
+@pytest.mark.slow
+def test_a_sweep_killed_mid_way_finishes_without_rerunning_its_finished_points(tmp_path):
+    # SIGKILL to the command and its workers once the first point's result is written, as a
+    # machine that goes down; the same command again reads that point back and runs the rest
+    from test_forced_heave import section
+    case = section(tmp_path, periods=2, analysis=1)
+    out = tmp_path / "o"
+    args = [sys.executable, "-m", "wecpipe.cli", "forced-heave", str(case), "--dim", "2", "--inviscid", "--json",
+            "--dp-sweep", "0.02,0.0195,0.019", "--workers", "2", "--out", str(out)]
+    p = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    t0 = time.monotonic()
+    while p.poll() is None and not list(out.glob("*_inviscid.h5")) and time.monotonic() - t0 < 120:
+        time.sleep(0.1)
+    os.killpg(p.pid, signal.SIGKILL)
+    p.wait()
+    written = {f.name for f in out.glob("*_inviscid.h5")}
+    assert 1 <= len(written) <= 3
+    again = subprocess.run(args, capture_output=True, text=True)
+    assert again.returncode == 0, again.stderr[-2000:]
+    assert again.stderr.count("not repeated") == len(written)
+    assert len(json.loads(again.stdout.strip().splitlines()[-1])["runs"]) == 3

@@ -24,6 +24,7 @@ from ..errors import InputError
 
 RETRIES = 1   # a failed point is run once more before it is reported
 CONNECT_TIMEOUT = "10s"   # how long --scheduler's address may take to answer
+WATCH_EVERY = 30.0        # s without a finished point before the running points are shown
 
 
 @dataclass
@@ -106,17 +107,18 @@ def _one_line(exc):
     return f"{type(exc).__name__}: {msg[-1]}" if msg else type(exc).__name__
 
 
-def run_points(points, *, workers=1, scheduler=None, progress=True):
+def run_points(points, *, workers=1, scheduler=None, progress=True, watch=None):
     """Run every point; returns one Outcome per point in the points' order.
 
     workers 1 with no scheduler: in this process, one after another, the output live; a
     failing point's exception propagates when it is the only point, and is reported (and the
     rest go on) otherwise. Otherwise on Dask: `scheduler` an address ('tcp://host:8786') or
     None for a LocalCluster of `workers` processes. KeyboardInterrupt propagates in both cases
-    (each run's checkpoint holds its state)."""
+    (each run's checkpoint holds its state). watch: None, or a callable giving lines on the
+    running points (their simulated time and ETA), shown when no point finished for WATCH_EVERY."""
     if SweepSettings(workers, scheduler).in_process:
         return _run_here(points)
-    return _run_dask(points, workers, scheduler, progress)
+    return _run_dask(points, workers, scheduler, progress, watch)
 
 
 def _run_here(points):
@@ -168,8 +170,8 @@ def _per_host(client):
     return hosts
 
 
-def _run_dask(points, workers, scheduler, progress):
-    from distributed import as_completed
+def _run_dask(points, workers, scheduler, progress, watch):
+    from distributed import wait
     outcomes = [None] * len(points)
     with _client(workers, scheduler) as client:
         hosts = _per_host(client)
@@ -181,22 +183,34 @@ def _run_dask(points, workers, scheduler, progress):
                                  key=f"wecpipe-{i}-{points[i].label}", retries=RETRIES, pure=False): i for i in order}
         if progress:
             print(f"sweep: {len(points)} points on {sum(hosts.values())} Dask workers", file=sys.stderr)
-        done = 0
-        for fut in as_completed(futures):
-            i = futures[fut]
+        pending, done = set(futures), 0
+        while pending:
             try:
-                value, out, err = fut.result()
-                outcomes[i] = Outcome(points[i].label, value)
-                status = "done"
-            except Exception as exc:   # the point's own failure, after its retry
-                outcomes[i] = Outcome(points[i].label, error=_one_line(exc))
-                out, err, status = "", "", f"failed: {outcomes[i].error}"
-            _echo_captured(out, sys.stdout)
-            _echo_captured(err, sys.stderr)
-            done += 1
-            if progress:
-                el = time.monotonic() - t0
-                eta = el / done * (len(points) - done)
-                print(f"sweep: {done}/{len(points)} points, {points[i].label} {status}; {el:.0f} s elapsed"
-                      + (f", ETA {eta:.0f} s" if done < len(points) and math.isfinite(eta) else ""), file=sys.stderr)
+                finished, pending = wait(pending, timeout=WATCH_EVERY, return_when="FIRST_COMPLETED")
+            except TimeoutError:   # nothing finished for a while: how far the running points are
+                for line in (watch() if watch and progress else []):
+                    print(f"sweep:   {line}", file=sys.stderr)
+                continue
+            for fut in sorted(finished, key=futures.get):
+                i = futures[fut]
+                outcomes[i] = _collect(fut, points[i].label)
+                done += 1
+                if progress:
+                    el = time.monotonic() - t0
+                    eta = el / done * (len(points) - done)
+                    status = "done" if outcomes[i].ok else f"failed: {outcomes[i].error}"
+                    print(f"sweep: {done}/{len(points)} points, {points[i].label} {status}; {el:.0f} s elapsed"
+                          + (f", ETA {eta:.0f} s" if done < len(points) and math.isfinite(eta) else ""),
+                          file=sys.stderr)
     return outcomes
+
+
+def _collect(fut, label):
+    """A finished future's Outcome, its captured lines shown here."""
+    try:
+        value, out, err = fut.result()
+    except Exception as exc:   # the point's own failure, after its retry
+        return Outcome(label, error=_one_line(exc))
+    _echo_captured(out, sys.stdout)
+    _echo_captured(err, sys.stderr)
+    return Outcome(label, value)
