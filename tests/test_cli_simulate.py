@@ -140,6 +140,23 @@ def test_interrupted_run_keeps_its_data_and_resumes(tmp_path, monkeypatch):
     assert r.exit_code == 2 and "finished run" in r.stderr
 
 
+def test_a_second_run_into_the_same_folder_is_refused_while_the_first_writes(tmp_path):
+    # two runs of one case into one --out would share the .part file: the second one gets a
+    # one-line error (exit 2) naming the first, and the first one's file is untouched
+    import os
+    import socket
+    from wecpipe.io import records
+    case = tmp_path / "tiny.toml"
+    case.write_text(TINY)
+    out = tmp_path / "o"
+    with records.run_lock(out / "tiny.h5"):   # the first run, holding the folder's lock
+        r = CliRunner().invoke(cli, ["simulate", str(case), "--out", str(out), "-q", "--no-vtk"])
+        assert r.exit_code == 2 and f"pid {os.getpid()} on {socket.gethostname()}" in r.output
+        assert "Traceback" not in r.output and not (out / "tiny.h5").exists()
+    r = CliRunner().invoke(cli, ["simulate", str(case), "--out", str(out), "-q", "--no-vtk"])
+    assert r.exit_code == 0, r.output   # once it is released, the run goes ahead
+
+
 def test_atomic_writes_leave_nothing_behind_and_take_the_usual_mode(tmp_path):
     # io.atomic_path renames a temporary file over the target: on an error the target is
     # untouched and no temporary stays; on success the file has a new file's mode

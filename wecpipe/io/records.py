@@ -10,6 +10,7 @@ All three are written atomically and removed once the result is written.
 """
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import socket
@@ -33,6 +34,34 @@ def progress_path(path):
 
 def failed_path(path):
     return _side(path, "failed.json")
+
+
+@contextlib.contextmanager
+def run_lock(path):
+    """Hold .STEM.lock beside the result file `path` while a run writes it: a second process that
+    would write the same run into the same folder gets a one-line InputError naming the holder
+    (an advisory fcntl lock, released when the holder exits however it exits)."""
+    import fcntl
+    from ..errors import InputError
+    lock = _side(path, "lock")
+    lock.parent.mkdir(parents=True, exist_ok=True)
+    fh = open(lock, "a+")
+    try:
+        fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        fh.seek(0)
+        holder = fh.read().strip() or "another process"
+        fh.close()
+        raise InputError(f"{path}: {holder} is writing this run into the same folder; wait for it to finish, "
+                         "or give another --out") from None
+    try:
+        fh.seek(0)
+        fh.truncate()
+        fh.write(f"wecpipe (pid {os.getpid()} on {socket.gethostname()})")
+        fh.flush()
+        yield
+    finally:
+        fh.close()
 
 
 def _write(path, doc):

@@ -232,11 +232,18 @@ def run_case(case: SphCase, out: Path, *, progress=None, vtk=True, resume=False)
     Ctrl-C or an instability keeps what it wrote (snapshots, gauges) but has no /result.
     resume=True continues such a run from its last snapshot (same case file required).
     """
+    from ..io import records
+    out.mkdir(parents=True, exist_ok=True)
+    final = out / f"{case.name}.h5"
+    with records.run_lock(final):   # a second run of this case into `out` would share the .part file
+        return _run_case(case, out, final, progress=progress, vtk=vtk, resume=resume)
+
+
+def _run_case(case, out, final, *, progress, vtk, resume):
+    """run_case's run, with the folder's lock held."""
     import time
     import h5py
     from .. import __version__
-    out.mkdir(parents=True, exist_ok=True)
-    final = out / f"{case.name}.h5"
     tmp = out / f".{case.name}.h5.part"
     state = _resume_state(final, case) if resume else None
     ps = build_particles(case)
