@@ -140,6 +140,43 @@ def test_interrupted_run_keeps_its_data_and_resumes(tmp_path, monkeypatch):
     assert r.exit_code == 2 and "finished run" in r.stderr
 
 
+@pytest.mark.slow
+def test_a_run_killed_in_its_first_segment_resumes_from_its_temporary_file(tmp_path):
+    # SIGKILL leaves only .tiny.h5.part (the run file is renamed into place at the end);
+    # --resume continues from its last whole snapshot with the gauge series kept beside it, and
+    # the finished file has every snapshot and an unbroken series
+    import signal
+    import subprocess
+    import sys
+    import time
+    case = tmp_path / "tiny.toml"
+    case.write_text(TINY.replace("end_time = 0.05", "end_time = 1.0").replace("dp = 0.025", "dp = 0.0125"))
+    out = tmp_path / "o"
+    cmd = [sys.executable, "-m", "wecpipe.cli", "simulate", str(case), "--out", str(out), "-q", "--no-vtk"]
+    p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    part, first, t0 = out / ".tiny.h5.part", None, time.monotonic()
+    while p.poll() is None and time.monotonic() - t0 < 120:   # until a few snapshots are in
+        size = part.stat().st_size if part.exists() else 0
+        first = first or (size or None)
+        if first and size > 4 * first:
+            break
+        time.sleep(0.05)
+    assert p.poll() is None, "the run ended before it could be killed"
+    p.send_signal(signal.SIGKILL)
+    p.wait()
+    assert part.exists() and not (out / "tiny.h5").exists()
+    r = subprocess.run([*cmd, "--resume"], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr[-1000:]
+    with h5py.File(out / "tiny.h5") as f:
+        assert "result" in f and len(f["snapshots"]) == 41            # t = 0, 0.025, ..., 1.0
+        t = f["series/time"][:]
+        # no gauge sample lost or repeated: one at the first step past each multiple of 0.005 s
+        # (steps of about 5e-5 s), so each within a fifth of the interval of its multiple
+        assert len(t) == 201 and np.all(np.diff(t) > 0) and np.abs(t - np.arange(201) * 0.005).max() < 0.001
+        assert np.isfinite(f["series/p"][:]).all()
+    assert sorted(x.name for x in out.iterdir()) == [".tiny.lock", "tiny.h5"]
+
+
 def test_a_second_run_into_the_same_folder_is_refused_while_the_first_writes(tmp_path):
     # two runs of one case into one --out would share the .part file: the second one gets a
     # one-line error (exit 2) naming the first, and the first one's file is untouched

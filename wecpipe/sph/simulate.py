@@ -195,32 +195,66 @@ def _elevation(arrays, pos, dp, dim):
     return float(arrays["z"][sel].max() + 0.5 * dp) if np.any(sel) else 0.0
 
 
-def _resume_state(final: Path, case: SphCase):
-    """The last snapshot and the gauge series of an unfinished run of this case, or None."""
+SNAPSHOT_FIELDS = ("x", "y", "z", "vx", "vy", "vz", "rho", "pressure", "kind", "id")
+
+
+def _last_snapshot(f):
+    """Name of the last whole snapshot of an open run file (its time set and every field
+    written), or None: a snapshot cut short by Ctrl-C or a kill is passed over."""
+    names = sorted(f["snapshots"].keys()) if "snapshots" in f else []
+    need = SNAPSHOT_FIELDS[:7] + (() if "series" in f else ("gauges",))   # a killed run's series is the snapshot's
+    for name in reversed(names):
+        g = f["snapshots"][name]
+        if "time" in g.attrs and all(k in g for k in need):
+            return name
+    return None
+
+
+def _resume_source(final: Path, part: Path, case: SphCase):
+    """The file an interrupted run of this case continues from: the run file, or the temporary
+    one a killed run left (whichever holds the later whole snapshot). InputError when none."""
     import h5py
     from ..errors import InputError
-    if not final.exists():
-        raise InputError(f"--resume: {final} does not exist: nothing to resume")
-    with h5py.File(final, "r") as f:
-        if f["case"].attrs.get("hash") != case.hash:
-            raise InputError(f"--resume: {final} was written for a different case file (hash "
-                             f"{f['case'].attrs.get('hash')} != {case.hash})")
-        if "result" in f:
-            raise InputError(f"--resume: {final} holds a finished run: nothing to resume")
-        names = sorted(f["snapshots"].keys()) if "snapshots" in f else []
-        if not names:
-            return None
-        last = f["snapshots"][names[-1]]
+    best, best_t = None, -math.inf
+    for path in (final, part):
+        try:
+            with h5py.File(path, "r") as f:
+                if f["case"].attrs.get("hash") != case.hash:
+                    raise InputError(f"--resume: {path} was written for a different case file (hash "
+                                     f"{f['case'].attrs.get('hash')} != {case.hash})")
+                if path == final and "result" in f:
+                    raise InputError(f"--resume: {final} holds a finished run: nothing to resume")
+                last = _last_snapshot(f)
+                t = float(f["snapshots"][last].attrs["time"]) if last else -math.inf
+        except (OSError, KeyError):   # absent, or cut short where no snapshot can be read
+            continue
+        if last is not None and t > best_t:
+            best, best_t = path, t
+    if best is None:
+        raise InputError(f"--resume: no whole snapshot of {case.name} in {final.parent}: nothing to resume")
+    return best
+
+
+def _resume_state(src: Path):
+    """The last whole snapshot of the run file `src` and its gauge series up to that time."""
+    import h5py
+    with h5py.File(src, "r") as f:
+        names = sorted(f["snapshots"].keys())
+        last_name = _last_snapshot(f)
+        last = f["snapshots"][last_name]
         order = np.argsort(last["id"][:])
         state = {k: last[k][:][order] for k in ("x", "y", "z", "vx", "vy", "vz", "rho")}
         state["time"] = float(last.attrs["time"])
         state["step"] = int(last.attrs["step"])
-        state["snapshots"] = len(names)
+        state["snapshots"] = names.index(last_name) + 1
+        # the series: the run's own (a run stopped by Ctrl-C writes it), else the copy kept with
+        # the snapshot (a killed run never wrote its series)
+        src_series = f["series"] if "series" in f else last.get("gauges")
         series = {}
-        if "series" in f:
-            t = f["series/time"][:]
+        if src_series is not None and "time" in src_series:
+            t = src_series["time"][:]
             keep = t <= state["time"] + 1e-12
-            series = {k: f["series"][k][:len(t)][keep].tolist() for k in f["series"].keys()}
+            series = {k: src_series[k][:len(t)][keep].tolist() for k in src_series.keys()}
         state["series"] = series
     return state
 
@@ -245,7 +279,12 @@ def _run_case(case, out, final, *, progress, vtk, resume):
     import h5py
     from .. import __version__
     tmp = out / f".{case.name}.h5.part"
-    state = _resume_state(final, case) if resume else None
+    src = None
+    if resume:
+        src = _resume_source(final, tmp, case)
+        if src == tmp:   # a killed run's temporary file: read from it under another name
+            src = tmp.replace(out / f".{case.name}.resume.h5")
+    state = _resume_state(src) if resume else None
     ps = build_particles(case)
     sim = sph.make_simulation(case.settings, ps)
     if state is not None:
@@ -289,9 +328,13 @@ def _run_case(case, out, final, *, progress, vtk, resume):
             g = snaps.create_group(f"{k_snap[0]:05d}")
             g.attrs["time"] = s.time
             g.attrs["step"] = s.steps
-            for key in ("x", "y", "z", "vx", "vy", "vz", "rho", "pressure", "kind", "id"):
+            for key in SNAPSHOT_FIELDS:
                 g.create_dataset(key, data=a[key], compression="gzip", compression_opts=1)
             g.create_dataset("vorticity", data=vort, compression="gzip", compression_opts=1)
+            kept = g.create_group("gauges")   # the series so far: what a killed run resumes with
+            kept.create_dataset("time", data=np.array(gt))
+            for nm, vals in gv.items():
+                kept.create_dataset(nm, data=np.array(vals))
             if vtk:
                 write_particles(a, vort, s.time, k_snap[0])
             k_snap[0] += 1
@@ -316,9 +359,9 @@ def _run_case(case, out, final, *, progress, vtk, resume):
             gauges(sim)
             next_snap = case.output_interval
         else:
-            # copy the finished snapshots of the interrupted run, then go on from the last one
-            with h5py.File(final, "r") as old:
-                for k, name in enumerate(sorted(old["snapshots"].keys())):
+            # copy the whole snapshots of the interrupted run, then go on from the last one
+            with h5py.File(src, "r") as old:
+                for k, name in enumerate(sorted(old["snapshots"].keys())[:state["snapshots"]]):
                     old.copy(old["snapshots"][name], snaps, name=name)
                     vtu = vtu_path(k)
                     if vtk and vtu.exists():
@@ -358,6 +401,8 @@ def _run_case(case, out, final, *, progress, vtk, resume):
         else:
             m.attrs["error"] = error
     os.replace(tmp, final)
+    if src is not None and src.name.endswith(".resume.h5"):
+        src.unlink()
     if error is not None:
         summary["error"] = error
     return final, summary
