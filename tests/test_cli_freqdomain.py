@@ -112,6 +112,8 @@ def test_timeseries_writes_files(case_file, tmp_path):
     (["power-sweep", "{case}", "--height", "inf"], "--height = inf: must be a finite number > 0"),
     (["timeseries", "{case}", "--b-pto", "nan"], "--b-pto = nan: must be a finite number >= 0"),
     (["rao", "{case}", "--cd", "inf"], "--cd = 'inf': must be a finite number >= 0"),
+    # the case's pto.damping (35 N s/m of a linear PTO) is not taken for a Coulomb force
+    (["timeseries", "{case}", "--pto", "coulomb"], "give --b-pto (the Coulomb force [N]); the case's pto.damping = 35"),
     (["rao", "{case}", "--periods", "0.1:9:5"], "outside the BEM band"),
     (["rao", "{bad}"], "body.diameter = -0.3: must be > 0"),
     (["rao", "/no/such.toml"], "no such case file"),

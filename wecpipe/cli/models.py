@@ -237,12 +237,17 @@ def timeseries(case, height, period, pto, b_pto, cd, n_periods, bem_file, out, a
     Example: wecpipe timeseries cases/cylinder2.toml --pto coulomb --b-pto 8 --out results/ts
     """
     import numpy as np
-    from ..models import timedomain as td
-    from ..models import sweeps, freqdomain as fd
+    from ..models import series as models_series
+    from ..models import sweeps
     c = _load(case)
     h = c.waves.height if height is None else height
     t = c.waves.period if period is None else period
     kind = pto or c.pto.kind
+    if kind != c.pto.kind and b_pto is None:   # pto.damping is the case's kind's setting, not this one's
+        raise InputError(f"--pto = {kind} with the case's pto.kind = {c.pto.kind}: give --b-pto (the "
+                         + ("Coulomb force [N]" if kind == "coulomb" else "linear damping [N s/m]")
+                         + f"); the case's pto.damping = {c.pto.damping:g} is a "
+                         + ("linear damping [N s/m]" if c.pto.kind == "linear" else "Coulomb force [N]"))
     b = c.pto.damping if b_pto is None else b_pto
     table, cdv = sweeps.parse_cd(c, cd)
     cdv = c.body.drag_coefficient if cdv is None else cdv
@@ -255,43 +260,12 @@ def timeseries(case, height, period, pto, b_pto, cd, n_periods, bem_file, out, a
         raise InputError(f"--periods = {n_periods}: must exceed time_domain.ramp_periods + 2 = "
                          f"{c.time_domain.ramp_periods + 2}")
     coeffs = _coeffs(c, bem_file, verbose, as_json)
-    w = 2 * np.pi / t
-    coeffs.check_band(w)
-    drag_info = {}
-    fd_model = cdv
-    if table is not None:   # Cd from the table at each model's own KC ([DC-2])
-        fd_model = table
-        cdv, drag_info, lines = sweeps.table_point(c, coeffs, w, h, table, kind, b)
-        for line in lines:
-            click.echo(f"warning: {line}", err=True)
-    ts = td.simulate(c, coeffs, w, h, cdv, pto=kind, setting=b, periods=n_periods)
-    models = []
+    coeffs.check_band(2 * np.pi / t)
+    result, models, ts = models_series.timeseries(c, coeffs, height=h, period=t, pto=kind, setting=b, cd=cdv,
+                                                  table=table, periods=n_periods)
+    for line in result["warnings"]:
+        click.echo(f"warning: {line}", err=True)
     tt = ts.time
-    fd_label = (f"frequency domain, Cd(KC) table (Cd = {drag_info['cd_fd']:.3g} at KC {drag_info['kc_fd']:.3g})"
-                if table is not None else f"frequency domain, Cd = {cdv:g}")
-    for label, style, cdm in (("linear theory (Cd = 0)", "linear", 0.0), (fd_label, "fd", fd_model)):
-        hy = sweeps.hydro_at(c, coeffs, np.array([w]), h, cdm)
-        sol = (fd.solve_linear(hy, b) if not hy.has_drag and kind == "linear" else
-               fd.solve_drag(hy, b) if kind == "linear" else fd.solve_coulomb(hy, b))
-        xi = sol.xi[0]
-        z = np.real(xi * np.exp(1j * w * tt))
-        v = np.real(1j * w * xi * np.exp(1j * w * tt))
-        f = -b * v if kind == "linear" else -b * np.sign(v)
-        models.append({"label": label, "style": style, "time": tt, "heave": z, "velocity": v,
-                       "pto_force": f, "power": -f * v, "mean_power": float(sol.power[0])})
-    n = td._analysis_periods(c)
-    sl = ts.last_periods(n)
-    td_label = (f"time domain, Cd(KC) table (Cd = {cdv:.3g} at KC {drag_info['kc_td']:.3g})" if table is not None
-                else f"time domain, Cd = {cdv:g}")
-    models.append({"label": td_label, "style": "td", "time": tt, "heave": ts.heave,
-                   "velocity": ts.velocity, "pto_force": ts.pto_force, "power": ts.power,
-                   "mean_power": float(np.mean(ts.power[sl])),
-                   "latched_fraction": float(np.mean(ts.velocity[sl] == 0.0))})
-    result = {"case": c.name, "height": h, "period": t, "pto": kind, "setting": b, "cd": cdv,
-              "mean_power": {m["style"]: m["mean_power"] for m in models},
-              "heave_amplitude_td": float(abs(td.first_harmonic(ts, ts.heave, n))),
-              "latched_fraction_td": models[-1]["latched_fraction"], "added_mass_inf": ts.added_mass_inf,
-              **drag_info}
     if out:
         from .. import io, plots
         stem = out / f"{c.name}_timeseries_{kind}"

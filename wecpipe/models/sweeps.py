@@ -159,7 +159,7 @@ def rao(case: Case, coeffs: HydroCoefficients, *, height, periods, pto_damping, 
                     fields.update(extra)
                 else:
                     runs = td.steady_runs(case, coeffs, omega, height, cd, "linear", setting)
-                    n = td._analysis_periods(case)
+                    n = td.analysis_periods(case)
                     fields["kc"] = np.array([td.relative_kc(case, ts, n) for ts in runs])
                 xi = td.steady_amplitudes(case, coeffs, omega, height, None, pto="linear", setting=setting,
                                           runs=runs)

@@ -180,7 +180,7 @@ def first_harmonic(ts: TimeSeries, x, n_periods):
     return 2.0 / (t[-1] - t[0]) * np.trapezoid(y, t) if len(t) > 1 else 0j
 
 
-def _analysis_periods(case: Case):
+def analysis_periods(case: Case):
     tdc = case.time_domain
     return max(1, min(10, (tdc.periods - tdc.ramp_periods) // 3))
 
@@ -222,7 +222,7 @@ def table_runs(case, coeffs, omega, height, table, pto, settings, cd_start):
     updated between runs: start from cd_start (the frequency domain's table Cd), run, read Cd at
     the run's KC, repeat until no point's Cd moves by more than TABLE_TOL relative. Returns
     (runs, cd per point, kc per point, iterations, converged)."""
-    n = _analysis_periods(case)
+    n = analysis_periods(case)
     cd = np.asarray(cd_start, float) * np.ones(np.shape(settings))
     period = 2 * np.pi / np.broadcast_to(np.asarray(omega, float), np.shape(settings))
     for it in range(1, TABLE_ITERATIONS + 1):
@@ -237,7 +237,7 @@ def table_runs(case, coeffs, omega, height, table, pto, settings, cd_start):
 
 def steady_amplitudes(case, coeffs, omega, height, cd, *, pto, setting, runs=None):
     """First-harmonic complex heave amplitude in steady state, per point."""
-    n = _analysis_periods(case)
+    n = analysis_periods(case)
     runs = runs if runs is not None else steady_runs(case, coeffs, omega, height, cd, pto, setting)
     return np.array([first_harmonic(ts, ts.heave, n) for ts in runs])
 
@@ -245,7 +245,7 @@ def steady_amplitudes(case, coeffs, omega, height, cd, *, pto, setting, runs=Non
 def steady_power(case, coeffs, omega, height, cd, *, pto, settings, runs=None):
     """Mean absorbed power, first-harmonic heave amplitude and the fraction of
     time the body is held at rest (Coulomb latching), over the last steady periods."""
-    n = _analysis_periods(case)
+    n = analysis_periods(case)
     runs = runs if runs is not None else steady_runs(case, coeffs, omega, height, cd, pto, settings)
     power, amp, stuck, latched = [], [], [], []
     for ts in runs:
