@@ -1,11 +1,14 @@
 #!/usr/bin/env bash
 # Batch example: cylinder2 power sweeps for several wave heights, run in parallel,
 # then one summary line per height from the --json output (needs only Python).
-#   bash cases/batch_cylinder2.sh [OUT]     (wecpipe on PATH, or WECPIPE=path/to/wecpipe)
+#   bash cases/batch_cylinder2.sh [OUT]     (.venv's wecpipe, else on PATH, or WECPIPE=path/to/wecpipe)
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 out="${1:-results/batch_cylinder2}"
-wecpipe="${WECPIPE:-wecpipe}"
+# the repository's own environment (scripts/setup.sh) when there is one, else wecpipe on PATH
+default="$here/../.venv/bin/wecpipe"
+[ -x "$default" ] || default=wecpipe
+wecpipe="${WECPIPE:-$default}"
 mkdir -p "$out"
 "$wecpipe" bem "$here/cylinder2.toml" > /dev/null          # solve (or find) the BEM coefficients once
 printf '%s\n' 0.05 0.10 0.15 0.20 | xargs -P "$(nproc)" -I{} sh -c \

@@ -151,3 +151,16 @@ def test_json_stdout_is_clean_when_bem_is_solved(tmp_path):
     assert d["case"] == "coarse_cylinder" and len(d["omega"]) == 30
     # the warning was logged, through wecpipe's stderr handler
     assert "WARNING (capytaine" in p.stderr
+
+
+def test_a_heave_beyond_the_draft_is_flagged(case_file):
+    # without drag or PTO the coarse cylinder's resonant heave in the 0.15 m wave is over twice
+    # its 0.28 m draft: the sweep says so for that curve (and not for Cd = 1.5, about 0.12 m)
+    r = run(["power-sweep", case_file, "--pto", "linear", "--json"])
+    assert r.exit_code == 0, r.output
+    d = json.loads(r.stdout)
+    amp0 = max(c["amplitude"][0] for c in d["curves"] if c["cd"] == 0)
+    assert amp0 > 0.28
+    flagged = [w for w in d["warnings"] if "exceeds the draft 0.28 m" in w]
+    assert len(flagged) == 1 and flagged[0].startswith("fd with Cd = 0:")
+    assert "exceeds the draft" in r.stderr

@@ -107,7 +107,7 @@ def test_time_domain_table_runs_settle_on_the_cd_of_their_own_motion(cyl_case, c
     assert ok and it <= 4
     # the Cd each run used is the table's at the KC of that run's steady relative motion, to the
     # iteration's tolerance
-    n = td._analysis_periods(cyl_case)
+    n = td.analysis_periods(cyl_case)
     kc_runs = np.array([td.relative_kc(cyl_case, ts, n) for ts in runs])
     np.testing.assert_allclose(cd, tab.cd_at(kc_runs), rtol=2 * td.TABLE_TOL)
     # and the motion agrees with the frequency domain's self-consistent point as the constant-Cd

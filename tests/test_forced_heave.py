@@ -677,3 +677,22 @@ def test_low_sound_speed_warns_where_the_radiation_damping_weighs(name, b33, coe
     assert (msg is not None) == warns, msg
     if warns:
         assert f"forced_heave.coefsound = {fh.coefsound:g} is below 15" in msg and "weighs 1.7 times" in msg
+
+
+def test_a_short_run_says_it_cuts_the_analysis_and_a_section_writes_its_force_per_metre(tmp_path):
+    # two periods of a case that analyses two: the analysis takes one, and says so; the 2D
+    # section's force is per metre of span in the HDF5 and in the CSV beside it, and no 3D
+    # published Cd is set beside the section's own
+    import h5py
+    out = tmp_path / "o"
+    r = CliRunner().invoke(cli, ["forced-heave", str(section(tmp_path)), "--dim", "2", "--inviscid", "--periods", "2",
+                                 "--json", "--out", str(out)])
+    assert r.exit_code == 0, r.output
+    assert "the analysis takes the last 1" in r.stderr and "no per-period spread" in r.stderr
+    assert json.loads(r.stdout)["published_cd"] is None
+    stem = out / "section2d_fh_2d_dodp10_q_inviscid"
+    with h5py.File(stem.with_suffix(".h5")) as f:
+        assert f["series/force"].attrs["units"] == "N/m"
+        n = f["series/time"].shape[0]
+    lines = stem.with_suffix(".csv").read_text().splitlines()
+    assert "force [N/m]" in lines[0] and len(lines) >= n

@@ -101,13 +101,13 @@ def rao(case, height, cd, periods, b_pto, methods, bem_file, out, as_json, verbo
     coeffs = _coeffs(c, bem_file, verbose, as_json)
     coeffs.check_band(2 * np.pi / np.array([t0, t1]))
     result = sweeps.rao(c, coeffs, height=h, periods=np.linspace(t0, t1, n), pto_damping=b, cds=cds, methods=ms)
+    for line in result["warnings"]:   # on stderr, with --json too (they are also in the JSON)
+        click.echo(f"warning: {line}", err=True)
     if out:
         _write_rao(c, result, out, as_json)
     if as_json:
         _emit_json(result)
     else:
-        for line in result["warnings"]:
-            click.echo(f"warning: {line}", err=True)
         for cv in result["curves"]:
             i = int(np.argmax(cv["rao"]))
             click.echo(f"{cv['method']} {_drag_label(cv)}: peak RAO {cv['rao'][i]:.4g} at T = "
@@ -179,14 +179,14 @@ def power_sweep(case, height, period, pto, cd, rng, methods, bem_file, out, as_j
     coeffs.check_band(2 * np.pi / t)
     result = sweeps.power_sweep(c, coeffs, height=h, period=t, pto=kind, settings=np.linspace(a, b, n),
                                 cds=cds, methods=ms)
+    for line in result["warnings"]:   # on stderr, with --json too (they are also in the JSON)
+        click.echo(f"warning: {line}", err=True)
     if out:
         _write_power(c, result, out, as_json)
     if as_json:
         _emit_json(result)
     else:
         b33 = result["radiation_damping"]
-        for line in result["warnings"]:
-            click.echo(f"warning: {line}", err=True)
         click.echo(f"{c.name}: {kind} PTO, H = {h:g} m, T = {t:g} s, B33 = {b33:.4g} N s/m")
         for cv in result["curves"]:
             click.echo(f"  {cv['method']} {_drag_label(cv)}: P_max = {cv['power_max']:.4g} W at {cv['damping_opt_argmax']:.4g} {unit}"

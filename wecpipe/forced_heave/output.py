@@ -59,12 +59,14 @@ def write_run(case, fs, series, snap, co, fit, alpha, periods, n_analysis, row, 
     result = {**result, "run_key": key, "wall_time_s": series["wall_time"], "steps": series["steps"],
               "b1": fit.b1, "a1": fit.a1, "particle_area_range": list(series["area_range"])}
     path = out / f"{case.name}_fh_{tag}.h5"
-    io.write_hdf5(path, case, result, series={k: series[k] for k in ("time", "force", "heave", "velocity")},
-                  units={"time": "s", "force": "N", "heave": "m", "velocity": "m/s"},
+    units = {"time": "s", "force": "N" if fs.three_dimensional_force else "N/m", "heave": "m", "velocity": "m/s"}
+    io.write_hdf5(path, case, result, series={k: series[k] for k in units}, units=units,
                   meta={"dim": fs.dim, "geometry": fs.geometry, "dp": fs.dp, "particles": fs.counts["total"],
                         "alpha": alpha})
     checkpoint_path(path).unlink(missing_ok=True)   # the run is on disk: its checkpoint has served
     echo(f"wrote {path}", as_json)
+    io.write_csv(path.with_suffix(".csv"), {f"{k} [{u}]": series[k] for k, u in units.items()})
+    echo(f"wrote {path.with_suffix('.csv')}", as_json)
     t = series["time"]
     w = fs.omega
     first = fourier.reconstruct(t, fit, w)

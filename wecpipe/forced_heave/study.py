@@ -215,7 +215,8 @@ def _run_point(case, fs, *, visc_alpha, b33_source, bem_at, periods, n_analysis,
            "rings_split": series["split"], "rings_merged": series["merged"],
            "particles_end": series["particles_end"],
            "bem_added_mass": a33_bem, "bem_radiation_damping": b33_bem,
-           "published_cd": PUBLISHED_CD.get(case.name)}
+           # the published Cd is the 3D body's: a 2D section's Cd is another quantity
+           "published_cd": PUBLISHED_CD.get(case.name) if fs.three_dimensional_force else None}
     if inv_series is not None:
         row["inviscid"] = {"added_mass": co_inv.added_mass, "radiation_damping": co_inv.radiation_damping,
                            "spread": co_inv.spread, "wall_time_s": inv_series["wall_time"]}
@@ -314,6 +315,10 @@ def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33
     if not rows:
         raise failed
     per = "" if setups[0][1].three_dimensional_force else " per m"
+    if n_analysis < fh.analysis_periods:
+        echo(f"warning: {periods} periods simulated: the analysis takes the last {n_analysis} (the case's "
+             f"forced_heave.analysis_periods = {fh.analysis_periods}; the first period is the ramp)"
+             + ("; with one period there is no per-period spread (shown as 0)" if n_analysis == 1 else ""), as_json)
     table_line = _command_line(amplitudes, forcing_periods, resolutions, dim) if table else None
     _report(case_path, case, rows, per, bem_at, table_line, out, as_json)
     if failed:
@@ -413,7 +418,7 @@ def _write_ladder(case, rows, extrapolation, bem_at, out, suffix, as_json):
     from .. import plots
     a33_bem, b33_bem = bem_at.get(round(2 * math.pi / rows[0]["period"], 12), (None, None))
     fig = plots.convergence_figure(rows, {"added_mass": a33_bem, "radiation_damping": b33_bem,
-                                          "drag_coefficient": PUBLISHED_CD.get(case.name)},
+                                          "drag_coefficient": rows[0]["published_cd"]},
                                    {k: v["extrapolated"] for k, v in (extrapolation or {}).items()})
     p = out / f"{case.name}_fh{suffix}_convergence.png"
     io.save_figure(fig, p)

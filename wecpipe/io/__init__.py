@@ -95,6 +95,9 @@ def _write_group(g, d, units, prefix):
             g.attrs[k] = "none"
         elif isinstance(v, str):
             g.attrs[k] = v
+        elif isinstance(v, (list, tuple)) and v and all(isinstance(x, str) for x in v):
+            import h5py   # lines of text (warnings): a dataset of UTF-8 strings
+            g.create_dataset(k, data=list(v), dtype=h5py.string_dtype())
         else:
             arr = np.asarray(v)
             if arr.ndim == 0:

@@ -116,6 +116,22 @@ def drag_warnings(curves, table, settings, what):
     return lines
 
 
+def motion_warnings(case, curves, settings, what):
+    """Lines for stderr: curves whose heave amplitude exceeds the draft (the sphere's radius),
+    where the body would leave the water and the linear hydrostatics the models rest on fail."""
+    lines, d = [], case.body.draft
+    for cv in curves:
+        amp = np.asarray(cv["amplitude"], float)
+        over = np.flatnonzero(amp > d)
+        if over.size:
+            i = over[np.argmax(amp[over])]
+            model = "the Cd(KC) table" if cv.get("drag_model") == "table" else f"Cd = {cv['cd']:g}"
+            lines.append(f"{cv['method']} with {model}: heave amplitude up to {amp[i]:.3g} m (at {what} "
+                         f"{settings[i]:.4g}) exceeds the draft {d:g} m: the body would leave the water there, "
+                         "where the linear hydrostatics of these models do not hold")
+    return lines
+
+
 def table_point(case, coeffs, omega, height, table, pto, setting):
     """One wave and PTO setting with a Cd(KC) table: the frequency domain's Cd and KC, the time
     domain's Cd at its own steady KC, and the warnings. Returns (Cd for the time domain, info, lines)."""
@@ -165,7 +181,8 @@ def rao(case: Case, coeffs: HydroCoefficients, *, height, periods, pto_damping, 
                                           runs=runs)
             curves.append({"method": method, **fields, "rao": np.abs(xi) / (0.5 * height),
                            "amplitude": np.abs(xi), "phase_deg": np.degrees(np.angle(xi))})
-    warnings = drag_warnings(curves, _table_of(cds), periods, "period")
+    warnings = drag_warnings(curves, _table_of(cds), periods, "period") + motion_warnings(case, curves, periods,
+                                                                                          "period")
     return {"case": case.name, "height": height, "damping": float(pto_damping), "period": periods,
             "curves": curves, "interpolation": coeffs.interpolation, "bem_source": coeffs.source,
             "warnings": warnings}
@@ -229,7 +246,8 @@ def power_sweep(case: Case, coeffs: HydroCoefficients, *, height, period, pto, s
                 "argmax_over_formula": x_max / formula if formula > 0 else None,
                 "stuck": stuck,
             })
-    warnings = drag_warnings(curves, _table_of(cds), settings, "PTO setting")
+    warnings = (drag_warnings(curves, _table_of(cds), settings, "PTO setting")
+                + motion_warnings(case, curves, settings, "PTO setting"))
     return {"case": case.name, "height": height, "period": float(period), "pto": pto,
             "damping": settings, "damping_units": "N s/m" if pto == "linear" else "N",
             "radiation_damping": float(coeffs.at(omega)[1]), "curves": curves,
