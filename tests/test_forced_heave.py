@@ -683,12 +683,16 @@ def test_a_short_run_says_it_cuts_the_analysis_and_a_section_writes_its_force_pe
     # two periods of a case that analyses two: the analysis takes one, and says so; the 2D
     # section's force is per metre of span in the HDF5 and in the CSV beside it, and no 3D
     # published Cd is set beside the section's own
+    # (and a checkpoint there that is not this run's is said to be replaced, not silently)
     import h5py
     out = tmp_path / "o"
+    out.mkdir()
+    (out / ".section2d_fh_2d_dodp10_q_inviscid.checkpoint.h5").write_bytes(b"another run's state")
     r = CliRunner().invoke(cli, ["forced-heave", str(section(tmp_path)), "--dim", "2", "--inviscid", "--periods", "2",
                                  "--json", "--out", str(out)])
     assert r.exit_code == 0, r.output
     assert "the analysis takes the last 1" in r.stderr and "no per-period spread" in r.stderr
+    assert "holds the state of a run with other inputs" in r.stderr
     assert json.loads(r.stdout)["published_cd"] is None
     stem = out / "section2d_fh_2d_dodp10_q_inviscid"
     with h5py.File(stem.with_suffix(".h5")) as f:

@@ -57,6 +57,9 @@ def one_run(case, fs, alpha, periods, out, tag, as_json, verbose, checkpoint_eve
     resume = store.load_checkpoint(ckpt, key, None if fs.remesh else fs.particles.n) if ckpt is not None else None
     if resume is not None:
         echo(f"  {tag}: continuing from the checkpoint at t = {resume['time']:.4g} s ({ckpt})", as_json)
+    elif ckpt is not None and ckpt.exists():   # another run's (the case or the settings changed)
+        echo(f"  {tag}: warning: {ckpt} holds the state of a run with other inputs (the case file or the "
+             "settings changed); this run starts from t = 0 and its checkpoints replace that one", as_json)
     t_start = resume["time"] if resume is not None else 0.0   # the ETA counts from here
 
     def progress(sim, rate, _eta):
