@@ -224,3 +224,24 @@ n_omega = 8
     b_ref = CubicSpline(HULME_HEAVE[:, 0], HULME_HEAVE[:, 2])(ka)
     np.testing.assert_allclose(c.added_mass / m, a_ref, rtol=0.03)
     np.testing.assert_allclose(c.radiation_damping / (m * c.omega), b_ref, atol=0.03 * HULME_HEAVE[:, 2].max())
+
+
+def test_non_finite_coefficients_are_never_cached_nor_read_back(cyl_case, cyl_nc, tmp_path, monkeypatch):
+    # a solve that returns NaN (as gravity = 1e300 did, now out of water.gravity's range) is a
+    # one-line ConvergenceError and leaves no cache entry; a cache file holding NaN is not read
+    # as coefficients (it is solved again)
+    import xarray as xr
+    from wecpipe.errors import ConvergenceError
+    with xr.open_dataset(cyl_nc) as ds:
+        poisoned = ds.load().copy()
+    poisoned["added_mass"] = poisoned["added_mass"] * np.nan
+    case = parse_case(COARSE_CYLINDER.replace("panel_size = 0.05", "panel_size = 0.0501"), "p.toml")   # its own cache key
+    monkeypatch.setattr(hydro, "solve_bem", lambda c, progress=None: poisoned)
+    with pytest.raises(ConvergenceError, match="A33, B33 or Fe is not finite at 30 of 30 frequencies"):
+        hydro.bem(case)
+    assert not hydro.cache_path(case).exists()
+    hydro._atomic_netcdf(poisoned, hydro.cache_path(case))   # a poisoned entry from an older version
+    with pytest.raises(ConvergenceError, match="nothing was cached"):
+        hydro.bem(case)
+    with pytest.raises(InputError, match=r"water.gravity = 1e\+300: must be <= 100"):
+        parse_case(COARSE_CYLINDER.replace("[water]", "[water]\ngravity = 1e300"), "g.toml")

@@ -347,8 +347,11 @@ def parse_case(text: str, fname: str = "<case>", base_dir=None) -> Case:
     s = _Section(fname, "water", raw.get("water"))
     water = Water(
         depth=s.number("depth", math.inf, gt=0, unit="m", allow_inf=True),
-        density=s.number("density", 1000.0, gt=0, unit="kg/m3"),
-        gravity=s.number("gravity", 9.81, gt=0, unit="m/s2"),
+        # physical ranges: any liquid (fresh water 1000, sea water 1025, mercury 13,600) and any
+        # gravity a body floats in (the Moon 1.6 to a large planet's 30); outside them the
+        # solvers overflow (gravity = 1e300 gave an all-NaN BEM)
+        density=s.number("density", 1000.0, gt=0, le=1e5, unit="kg/m3"),
+        gravity=s.number("gravity", 9.81, gt=0, le=100.0, unit="m/s2"),
     )
     s.finish()
 

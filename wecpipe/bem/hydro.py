@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from ..cases import Case
-from ..errors import InputError
+from ..errors import ConvergenceError, InputError
 
 BEM_FORMAT_VERSION = 1   # bump when the mesh or solve recipe changes: invalidates the cache
 
@@ -215,8 +215,12 @@ def bem(case: Case, *, use_cache=True, progress=None) -> tuple[HydroCoefficients
     t0 = time.perf_counter()
     ds = solve_bem(case, progress=progress)
     wall = time.perf_counter() - t0
+    try:   # checked before it is cached: a cache holds only coefficients that can be used
+        coeffs = from_capytaine_dataset(ds, case, source="capytaine")
+    except BemFileError as exc:
+        raise ConvergenceError(f"BEM solve of {case.name}: {str(exc).removeprefix('capytaine: ')}; "
+                               "nothing was cached") from None
     _atomic_netcdf(ds, path)
-    coeffs = from_capytaine_dataset(ds, case, source="capytaine")
     return coeffs, {"cached": False, "path": str(path), "wall_time_s": wall}
 
 
@@ -295,6 +299,10 @@ def from_capytaine_dataset(ds, case: Case, source: str) -> HydroCoefficients:
     )
     if len(coeffs.omega) < 2:
         raise BemFileError(f"{source}: fewer than 2 finite frequencies")
+    bad = ~(np.isfinite(coeffs.added_mass) & np.isfinite(coeffs.radiation_damping) & np.isfinite(coeffs.excitation))
+    if bad.any():
+        raise BemFileError(f"{source}: A33, B33 or Fe is not finite at {int(bad.sum())} of {bad.size} frequencies "
+                           f"(the first at omega = {coeffs.omega[bad][0]:.4g} rad/s)")
     return coeffs
 
 
