@@ -127,6 +127,7 @@ def test_interrupted_run_keeps_its_data_and_resumes(tmp_path, monkeypatch):
     with h5py.File(tmp_path / "o" / "tiny.h5") as f:
         assert "result" not in f and len(f["snapshots"]) >= 1
     monkeypatch.setattr(simmod, "_elevation", real)
+    case.write_text("# a comment added between the runs: the case says the same\n" + TINY)
     r = CliRunner().invoke(cli, ["simulate", str(case), "--out", str(tmp_path / "o"), "-q", "--no-vtk", "--resume"])
     assert r.exit_code == 0, r.output
     with h5py.File(tmp_path / "o" / "tiny.h5") as f, h5py.File(tmp_path / "ref" / "tiny.h5") as g:
@@ -135,6 +136,11 @@ def test_interrupted_run_keeps_its_data_and_resumes(tmp_path, monkeypatch):
         ia, ib = np.argsort(a["id"][:]), np.argsort(b["id"][:])
         np.testing.assert_allclose(a["z"][:][ia], b["z"][:][ib], atol=1e-6 * 0.025)
         np.testing.assert_allclose(f["series/time"][:], g["series/time"][:], atol=1e-9)
+    # a case that says something else is refused
+    case.write_text(TINY.replace("end_time = 0.05", "end_time = 0.06"))
+    r = CliRunner().invoke(cli, ["simulate", str(case), "--out", str(tmp_path / "o"), "-q", "--resume"])
+    assert r.exit_code == 2 and "says something else" in r.stderr
+    case.write_text(TINY)
     # resuming a finished run is refused
     r = CliRunner().invoke(cli, ["simulate", str(case), "--out", str(tmp_path / "o"), "-q", "--resume"])
     assert r.exit_code == 2 and "finished run" in r.stderr

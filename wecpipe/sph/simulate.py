@@ -47,6 +47,15 @@ class SphCase:
         import hashlib
         return hashlib.sha256(self.text.encode()).hexdigest()[:16]
 
+    @property
+    def content_hash(self):
+        """The hash of what the case file says, not how: comments, spacing and key order drop out,
+        so a run resumes after a comment was added."""
+        import hashlib
+        import json
+        doc = json.dumps(tomllib.loads(self.text), sort_keys=True, default=str)
+        return hashlib.sha256(doc.encode()).hexdigest()[:16]
+
 
 def _box(fname, prefix, i, item, dim, tank):
     if not isinstance(item, dict):
@@ -219,9 +228,12 @@ def _resume_source(final: Path, part: Path, case: SphCase):
     for path in (final, part):
         try:
             with h5py.File(path, "r") as f:
-                if f["case"].attrs.get("hash") != case.hash:
-                    raise InputError(f"--resume: {path} was written for a different case file (hash "
-                                     f"{f['case'].attrs.get('hash')} != {case.hash})")
+                # files from before content_hash compare the text's hash
+                stored = f["case"].attrs.get("content_hash")
+                same = stored == case.content_hash if stored is not None else f["case"].attrs.get("hash") == case.hash
+                if not same:
+                    raise InputError(f"--resume: {path} was written for a case file that says something else "
+                                     f"(content hash {stored or f['case'].attrs.get('hash')} != {case.content_hash})")
                 if path == final and "result" in f:
                     raise InputError(f"--resume: {final} holds a finished run: nothing to resume")
                 last = _last_snapshot(f)
@@ -305,6 +317,7 @@ def _run_case(case, out, final, *, progress, vtk, resume):
     with h5py.File(tmp, "w") as f:
         d = f.create_dataset("case", data=case.text)
         d.attrs["hash"] = case.hash
+        d.attrs["content_hash"] = case.content_hash
         m = f.create_group("meta")
         m.attrs.update({"code_version": __version__, "start": time.strftime("%Y-%m-%dT%H:%M:%S"),
                         "threads": int(_core.openmp_threads()), "cpus": os.cpu_count() or 1,
