@@ -317,33 +317,8 @@ class _Section:
 _SECTIONS = ("body", "water", "bem", "waves", "pto", "forced_heave", "time_domain", "drag")
 
 
-def parse_case(text: str, fname: str = "<case>", base_dir=None) -> Case:
-    """Parse and validate case text.
-
-    Parameters
-    ----------
-    text : str
-        TOML text.
-    fname : str
-        Name used in error messages.
-    base_dir : path, optional
-        Folder that a relative drag.file is read from (the case file's; default: the current one).
-    """
-    try:
-        raw = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise CaseError(f"{fname}: not valid TOML: {exc}") from None
-    for key in raw:
-        if key not in _SECTIONS and key != "name":
-            raise CaseError(f"{fname}: {key} = {raw[key]!r}: unknown key (allowed: name, "
-                            + ", ".join(f"[{s}]" for s in _SECTIONS) + ")")
-    name = raw.get("name", Path(fname).stem)
-    try:
-        check_name(name, f"{fname}: name")
-    except InputError as exc:
-        raise CaseError(str(exc)) from None
-
-    # [water]
+def _water(fname, raw):
+    """[water]: depth, density, gravity."""
     s = _Section(fname, "water", raw.get("water"))
     water = Water(
         depth=s.number("depth", math.inf, gt=0, unit="m", allow_inf=True),
@@ -354,8 +329,11 @@ def parse_case(text: str, fname: str = "<case>", base_dir=None) -> Case:
         gravity=s.number("gravity", 9.81, gt=0, le=100.0, unit="m/s2"),
     )
     s.finish()
+    return water
 
-    # [body]
+
+def _body(fname, raw, water):
+    """[body]: shape, size, mass and Cd."""
     if "body" not in raw:
         raise CaseError(f"{fname}: [body] is missing: shape and diameter are required")
     s = _Section(fname, "body", raw.get("body"))
@@ -377,10 +355,14 @@ def parse_case(text: str, fname: str = "<case>", base_dir=None) -> Case:
     cd = s.number("drag_coefficient", 0.0, ge=0, le=20)
     s.finish()
     body = Body(shape, diameter, draft, mass, cd)
+    return body
 
+
+def _bem(fname, raw, water, body):
+    """[bem]: panels and the frequency band."""
     # [bem]: defaults from the body size. The band kR = omega^2 R / g in
     # [0.02, 4] covers heave resonance and the tail of B33 (needed for K(t)).
-    r = 0.5 * diameter
+    r, draft = 0.5 * body.diameter, body.draft
     s = _Section(fname, "bem", raw.get("bem"))
     panel = s.number("panel_size", min(r / 6.0, draft / 4.0), gt=0, unit="m")
     w_min = s.number("omega_min", math.sqrt(0.02 * water.gravity / r), gt=0, unit="rad/s")
@@ -394,11 +376,14 @@ def parse_case(text: str, fname: str = "<case>", base_dir=None) -> Case:
         raise CaseError(f"{fname}: bem.panel_size = {panel!r}: must be <= min(draft, radius)/2 = "
                         f"{min(draft, r) / 2:g} [m] to resolve the body")
     bem = Bem(panel, w_min, w_max, n_omega, lid)
+    return bem
 
-    # [waves]
+
+def _waves(fname, raw, body, bem):
+    """[waves]: the regular wave, the RAO's periods, the SPH tank's numerics."""
     s = _Section(fname, "waves", raw.get("waves"))
-    t_lo, t_hi = 2 * math.pi / w_max, 2 * math.pi / w_min
-    height = s.number("height", 0.1 * diameter, gt=0, unit="m")
+    t_lo, t_hi = 2 * math.pi / bem.omega_max, 2 * math.pi / bem.omega_min
+    height = s.number("height", 0.1 * body.diameter, gt=0, unit="m")
     period = s.number("period", math.sqrt(t_lo * t_hi), gt=0, unit="s")
     rs = s.number("rao_period_start", t_lo * 1.0001, gt=0, unit="s")
     re_ = s.number("rao_period_stop", t_hi * 0.9999, gt=0, unit="s")
@@ -411,16 +396,19 @@ def parse_case(text: str, fname: str = "<case>", base_dir=None) -> Case:
     absorption = s.boolean("absorption", False)
     s.finish()
     waves = Waves(height, period, rs, re_, rn, wave_coefh, wave_alpha, absorption)
+    return waves
 
-    # [pto]
+
+def _pto(fname, raw, water, body, waves):
+    """[pto]: the PTO and the ranges of the power sweeps."""
     s = _Section(fname, "pto", raw.get("pto"))
     kind = s.choice("kind", "linear", ("linear", "coulomb"))
     damping = s.number("damping", 0.0, ge=0, unit="N s/m")
-    k33 = water.density * water.gravity * math.pi * diameter ** 2 / 4
-    b_scale = 2.0 * math.sqrt(k33 * 2 * mass)   # critical damping of m + A ~ 2m
+    k33 = water.density * water.gravity * math.pi * body.diameter ** 2 / 4
+    b_scale = 2.0 * math.sqrt(k33 * 2 * body.mass)   # critical damping of m + A ~ 2m
     ls = s.number("linear_start", 0.0, ge=0, unit="N s/m")
     le_ = s.number("linear_stop", 2.0 * b_scale, gt=0, unit="N s/m")
-    f_scale = k33 * height / 2
+    f_scale = k33 * waves.height / 2
     cs = s.number("coulomb_start", 0.0, ge=0, unit="N")
     ce = s.number("coulomb_stop", f_scale, gt=0, unit="N")
     n = s.integer("n", 201, ge=2, le=100000)
@@ -430,11 +418,15 @@ def parse_case(text: str, fname: str = "<case>", base_dir=None) -> Case:
     if ce <= cs:
         raise CaseError(f"{fname}: pto.coulomb_stop = {ce!r}: must be > pto.coulomb_start = {cs:g} [N]")
     pto = Pto(kind, damping, ls, le_, cs, ce, n)
+    return pto
 
-    # [forced_heave]
+
+def _forced_heave(fname, raw, body, waves):
+    """[forced_heave]: the SPH forced-heave test."""
     s = _Section(fname, "forced_heave", raw.get("forced_heave"))
+    draft, shape = body.draft, body.shape
     fa = s.number("amplitude", 0.25 * draft, gt=0, unit="m")
-    fp = s.number("period", period, gt=0, unit="s")
+    fp = s.number("period", waves.period, gt=0, unit="s")
     dodp = s.number("d_over_dp", 20.0, gt=0)
     alpha = s.number("alpha", 0.01, ge=0, le=1)
     fperiods = s.integer("periods", 6, ge=2, le=1000)
@@ -473,8 +465,11 @@ def parse_case(text: str, fname: str = "<case>", base_dir=None) -> Case:
                         "(the cylinder would leave the water)")
     forced = ForcedHeave(fa, fp, dodp, alpha, fperiods, aperiods, tank_wl, damp_wl, tank_depth, coefsound, fh_boundary,
                          axi_momentum, wall_force, body_refine, axi_remesh, axi_axis_alpha, diss_cs, fh_dim)
+    return forced
 
-    # [time_domain]
+
+def _time_domain(fname, raw, water, body):
+    """[time_domain]: the Cummins model's steps and periods."""
     s = _Section(fname, "time_domain", raw.get("time_domain"))
     spp = s.integer("steps_per_period", 200, ge=20, le=100000)
     tper = s.integer("periods", 40, ge=3, le=100000)
@@ -484,9 +479,44 @@ def parse_case(text: str, fname: str = "<case>", base_dir=None) -> Case:
     if rper + 2 >= tper:
         raise CaseError(f"{fname}: time_domain.periods = {tper}: must exceed time_domain.ramp_periods + 2 = {rper + 2}")
     if kdur == 0.0:
-        kdur = 40.0 * math.sqrt(r / water.gravity)   # ~ 13 natural periods of radiation decay
+        kdur = 40.0 * math.sqrt(0.5 * body.diameter / water.gravity)   # ~ 13 natural periods of radiation decay
     td = TimeDomain(spp, tper, rper, kdur)
+    return td
 
+
+def parse_case(text: str, fname: str = "<case>", base_dir=None) -> Case:
+    """Parse and validate case text.
+
+    Parameters
+    ----------
+    text : str
+        TOML text.
+    fname : str
+        Name used in error messages.
+    base_dir : path, optional
+        Folder that a relative drag.file is read from (the case file's; default: the current one).
+    """
+    try:
+        raw = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise CaseError(f"{fname}: not valid TOML: {exc}") from None
+    for key in raw:
+        if key not in _SECTIONS and key != "name":
+            raise CaseError(f"{fname}: {key} = {raw[key]!r}: unknown key (allowed: name, "
+                            + ", ".join(f"[{s}]" for s in _SECTIONS) + ")")
+    name = raw.get("name", Path(fname).stem)
+    try:
+        check_name(name, f"{fname}: name")
+    except InputError as exc:
+        raise CaseError(str(exc)) from None
+
+    water = _water(fname, raw)
+    body = _body(fname, raw, water)
+    bem = _bem(fname, raw, water, body)
+    waves = _waves(fname, raw, body, bem)
+    pto = _pto(fname, raw, water, body, waves)
+    forced = _forced_heave(fname, raw, body, waves)
+    td = _time_domain(fname, raw, water, body)
     drag = None
     if "drag" in raw:   # SPEC [DC-2]
         from .models.drag import parse_table
