@@ -167,24 +167,8 @@ def body_shell(solid, blo, bhi, shape, dim, r, draft, top, dp, shell, refine):
     return fine[keep], ghost[keep]
 
 
-def setup(case: Case, *, dp=None, d_over_dp=None, dim=3, quarter=True, amplitude=None, period=None,
-          alpha=None, boundary=None, coefh=None, body_refine=None, remesh=None, offset=0.0,
-          clear_faces=None) -> ForcedHeaveSetup:
-    """Particles and solver settings of the forced-heave test of `case`.
-
-    dim: 3, 2 (a section per unit length) or "axi" (the body of revolution in the meridian
-    plane, SPEC section 5b; quarter must then be True: the half-plane r >= 0 is the whole model).
-    body_refine: the body's particles on a lattice of spacing dp / body_refine nested in the
-    fluid's (None: the case's forced_heave.body_refine), each of mass rho0 (dp / body_refine)^dim
-    (axisymmetric: rho0 2 pi r (dp / body_refine)^2). The shell keeps its thickness (the kernel
-    support) and the lattice measures of the body stay those of the fluid's lattice.
-    remesh: axisymmetric only, split and merge fluid rings whose area leaves the band of
-    remesh.RemeshLimits during the run (None: the case's forced_heave.axi_remesh).
-    offset: the body built raised by this much [m] above its draft, the fluid filling the rest
-    of the tank (a free decay's start); a whole number of dp keeps the lattice alignment.
-    clear_faces: leave out the fluid points within dp/4 outside the body's flat faces
-    (clear_of_flat_faces; None: with body_refine > 1 only).
-    """
+def _geometry_kind(case, dim, quarter, remesh):
+    """setup's geometry: ("3d" | "2d" | "axi", axisymmetric, the lattice's dim, ring remeshing)."""
     b, fh = case.body, case.forced_heave
     geometry = {3: "3d", 2: "2d", "3": "3d", "2": "2d", "axi": "axi"}.get(dim)
     if geometry is None:
@@ -203,8 +187,12 @@ def setup(case: Case, *, dp=None, d_over_dp=None, dim=3, quarter=True, amplitude
         raise CaseError("remesh: splitting and merging of rings is for the axisymmetric mode (dim 'axi') only; "
                         "2D and 3D particles keep their area")
     remesh = bool(fh.axi_remesh if remesh is None else remesh) and axi
-    if coefh is None:
-        coefh = sph.AXI_COEFH if axi else 1.0
+    return geometry, axi, dim, remesh
+
+
+def _point(case, dp, d_over_dp, amplitude, period):
+    """setup's spacing, amplitude and period (the case's where not given), checked."""
+    b, fh = case.body, case.forced_heave
     D, r, draft = b.diameter, b.radius, b.draft
     a = fh.amplitude if amplitude is None else amplitude
     T = fh.period if period is None else period
@@ -224,6 +212,59 @@ def setup(case: Case, *, dp=None, d_over_dp=None, dim=3, quarter=True, amplitude
     if n_draft < 6:
         raise CaseError(f"dp = {dp:g} m gives {n_draft:.1f} particles across the draft {draft:g} m: "
                         f"at least 6 are needed (dp <= {draft / 6:.4g} m, D/dp >= {6 * D / draft:.3g})")
+    return dp, a, T
+
+
+def _lattice_measures(b, solid, dp, dim, quarter, axi):
+    """The body's volume and waterplane area on the lattice (whole body) beside the exact ones,
+    and the factor from the modelled part to the whole body: (factor, vol, vol_exact,
+    area_exact, area_lat)."""
+    D, r, draft = b.diameter, b.radius, b.draft
+    sub = solid[solid[:, 2] < 0]
+    cell = dp ** dim
+    factor = (4.0 if dim == 3 else 2.0) if quarter else 1.0
+    vol = len(sub) * cell * factor
+    top_layer = solid[np.abs(solid[:, 2] + 0.5 * dp) < 0.25 * dp]
+    if axi:
+        factor = 1.0   # ring masses: the force is already that on the whole body
+        vol = float(np.sum(2 * math.pi * sub[:, 0])) * dp ** 2
+        vol_exact, area_exact = b.volume, b.waterplane_area
+        area_lat = float(np.sum(2 * math.pi * top_layer[:, 0])) * dp
+    elif dim == 3:
+        vol_exact = b.volume
+        area_exact = b.waterplane_area
+        area_lat = len(top_layer) * dp ** 2 * factor
+    else:
+        vol_exact = D * draft if b.shape == "cylinder" else 0.5 * math.pi * r ** 2
+        area_exact = D
+        area_lat = len(top_layer) * dp * factor
+    return factor, vol, vol_exact, area_exact, area_lat
+
+
+def setup(case: Case, *, dp=None, d_over_dp=None, dim=3, quarter=True, amplitude=None, period=None,
+          alpha=None, boundary=None, coefh=None, body_refine=None, remesh=None, offset=0.0,
+          clear_faces=None) -> ForcedHeaveSetup:
+    """Particles and solver settings of the forced-heave test of `case`.
+
+    dim: 3, 2 (a section per unit length) or "axi" (the body of revolution in the meridian
+    plane, SPEC section 5b; quarter must then be True: the half-plane r >= 0 is the whole model).
+    body_refine: the body's particles on a lattice of spacing dp / body_refine nested in the
+    fluid's (None: the case's forced_heave.body_refine), each of mass rho0 (dp / body_refine)^dim
+    (axisymmetric: rho0 2 pi r (dp / body_refine)^2). The shell keeps its thickness (the kernel
+    support) and the lattice measures of the body stay those of the fluid's lattice.
+    remesh: axisymmetric only, split and merge fluid rings whose area leaves the band of
+    remesh.RemeshLimits during the run (None: the case's forced_heave.axi_remesh).
+    offset: the body built raised by this much [m] above its draft, the fluid filling the rest
+    of the tank (a free decay's start); a whole number of dp keeps the lattice alignment.
+    clear_faces: leave out the fluid points within dp/4 outside the body's flat faces
+    (clear_of_flat_faces; None: with body_refine > 1 only).
+    """
+    b, fh = case.body, case.forced_heave
+    geometry, axi, dim, remesh = _geometry_kind(case, dim, quarter, remesh)
+    dp, a, T = _point(case, dp, d_over_dp, amplitude, period)
+    if coefh is None:
+        coefh = sph.AXI_COEFH if axi else 1.0
+    D, r, draft = b.diameter, b.radius, b.draft
     omega = 2 * math.pi / T
     g, rho0 = case.water.gravity, case.water.density
     depth, lam, half = tank_size(case, omega, dp)
@@ -311,25 +352,7 @@ def setup(case: Case, *, dp=None, d_over_dp=None, dim=3, quarter=True, amplitude
                       axisymmetric=axi)
     if refine > 1:
         ps.mass[ps.kind == sph.MOVING] /= refine ** dim
-    # lattice measures of the body (full body), checked against the exact ones
-    sub = solid[solid[:, 2] < 0]
-    cell = dp ** dim
-    factor = (4.0 if dim == 3 else 2.0) if quarter else 1.0
-    vol = len(sub) * cell * factor
-    top_layer = solid[np.abs(solid[:, 2] + 0.5 * dp) < 0.25 * dp]
-    if axi:
-        factor = 1.0   # ring masses: the force is already that on the whole body
-        vol = float(np.sum(2 * math.pi * sub[:, 0])) * dp ** 2
-        vol_exact, area_exact = b.volume, b.waterplane_area
-        area_lat = float(np.sum(2 * math.pi * top_layer[:, 0])) * dp
-    elif dim == 3:
-        vol_exact = b.volume
-        area_exact = b.waterplane_area
-        area_lat = len(top_layer) * dp ** 2 * factor
-    else:
-        vol_exact = D * draft if b.shape == "cylinder" else 0.5 * math.pi * r ** 2
-        area_exact = D
-        area_lat = len(top_layer) * dp * factor
+    factor, vol, vol_exact, area_exact, area_lat = _lattice_measures(b, solid, dp, dim, quarter, axi)
     return ForcedHeaveSetup(dim, dp, quarter, omega, a, lam, half, depth, ldamp, st, ps, factor, vol, vol_exact,
                             area_exact, area_lat,
                             {"fluid": ps.count(sph.FLUID), "wall": ps.count(sph.WALL), "body": ps.count(sph.MOVING),
