@@ -128,6 +128,7 @@ def test_status_of_a_folder_tells_running_stopped_failed_and_incomplete_runs(tmp
     (tmp_path / "d.h5").write_bytes(b"\x89HDF\r\n truncated")   # a file cut short: not a result
     (tmp_path / ".e.checkpoint.h5").write_bytes(b"")
     rows = {r["name"]: r for r in records.scan(tmp_path, now=clock[0] + 1.0)}
+    assert set(rows) == {"a", "b", "c", "d", "e"}   # the hidden checkpoint is e's, not a run of its own
     assert rows["a"]["status"] == "running" and rows["a"]["eta_s"] == pytest.approx(60.0)
     assert rows["a"]["inputs"] == {"dp": 0.01}
     assert rows["c"]["status"] == "failed" and "NaN density" in rows["c"]["error"]

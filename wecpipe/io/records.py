@@ -134,6 +134,8 @@ def scan(folder, now=None):
     folder, now = Path(folder), time.time() if now is None else now
     runs = {}
     for p in folder.glob("*.h5"):
+        if p.name.startswith("."):   # pathlib's * matches hidden files: checkpoints, resume copies
+            continue
         status, meta = _result_state(p)
         runs[p.stem] = {"name": p.stem, "status": status, **meta}
     for p in folder.glob(".*.checkpoint.h5"):
