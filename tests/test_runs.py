@@ -97,6 +97,7 @@ def test_a_forced_heave_sweep_on_two_workers_gives_the_serial_numbers(tmp_path):
     assert "sweep: 4/4 points" in par.stderr
     st = CliRunner().invoke(cli, ["status", str(tmp_path / "par"), "--json"])
     assert json.loads(st.stdout)["counts"] == {"done": 4, "running": 0, "stopped": 0, "failed": 0, "incomplete": 0}
+    assert not list((tmp_path / "par").glob(".*.progress.json"))   # a written result takes its records along
     # the same sweep again reads the finished points back and reruns only the one whose file
     # was cut short
     cut = tmp_path / "par" / "section2d_fh_2d_dodp10.26_q_inviscid.h5"

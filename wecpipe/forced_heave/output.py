@@ -8,6 +8,7 @@ import numpy as np
 
 from ..analysis import fourier
 from .. import io
+from ..io import records
 from .store import checkpoint_path, run_key
 
 
@@ -64,6 +65,7 @@ def write_run(case, fs, series, snap, co, fit, alpha, periods, n_analysis, row, 
                   meta={"dim": fs.dim, "geometry": fs.geometry, "dp": fs.dp, "particles": fs.counts["total"],
                         "alpha": alpha})
     checkpoint_path(path).unlink(missing_ok=True)   # the run is on disk: its checkpoint has served
+    records.mark_finished(path)                     # and its status records
     echo(f"wrote {path}", as_json)
     io.write_csv(path.with_suffix(".csv"), {f"{k} [{u}]": series[k] for k, u in units.items()})
     echo(f"wrote {path.with_suffix('.csv')}", as_json)

@@ -91,8 +91,6 @@ def one_run(case, fs, alpha, periods, out, tag, as_json, verbose, checkpoint_eve
             echo(f"  {tag}: stopped at t = {r.time[-1] if len(r.time) else 0.0:.4g} s; the state is saved in {ckpt} "
                  "and the same command continues from it", as_json)
         raise KeyboardInterrupt
-    if path is not None:
-        run_store.mark_finished(path)
     series = {"time": r.time, "force": r.force, "heave": r.heave, "velocity": r.velocity,
               "wall_time": r.wall_time, "steps": r.steps, "area_range": tuple(r.area_range),
               "split": r.split, "merged": r.merged, "particles_end": r.particles_end}

@@ -6,7 +6,8 @@ commands read a finished run back by its key instead of repeating it). Beside it
   .STEM.progress.json   its simulated time, end time and rate, rewritten every few seconds
                         while it runs (a heartbeat: a stale one is a run that stopped);
   .STEM.failed.json     the one-line error of its last attempt, when that failed.
-All three are written atomically and removed once the result is written.
+All three are written atomically; the result writers (io.runstate.write_run,
+forced_heave.output.write_run) remove them once the result is on disk.
 """
 from __future__ import annotations
 

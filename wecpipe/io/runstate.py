@@ -104,8 +104,6 @@ def checkpointed(run, *, path, key, n, t_end, every, quiet, say, what):
         if path is not None:
             store.mark_failed(path, exc, {"what": what})
         raise SimulationError(f"{what}: {exc}; no result was written{kept}") from None
-    if path is not None:
-        store.mark_finished(path)
     if not quiet:
         progress.finish()
     if r.interrupted:
@@ -147,11 +145,12 @@ def run_saving(sim, t_end, state, *, progress=None, checkpoint=None, checkpoint_
 def write_run(path, case, result, series, units, meta, figure, say, csv_names=None):
     """A finished run's files: PATH (.h5: the case, series with units, /result), the CSV (of the
     series csv_names, equal in length; default all) and the PNG of `figure` beside it, each
-    written atomically; the run's checkpoint goes."""
-    from . import save_figure, write_csv, write_hdf5
+    written atomically; the run's checkpoint and its status records go."""
+    from . import records, save_figure, write_csv, write_hdf5
     from .. import plots
     write_hdf5(path, case, result, series=series, units=units, meta=meta)
     checkpoint_path(path).unlink(missing_ok=True)
+    records.mark_finished(path)
     say(f"wrote {path}")
     csv = path.with_suffix(".csv")
     write_csv(csv, {f"{k} [{units[k]}]": series[k] for k in (csv_names or series)})
