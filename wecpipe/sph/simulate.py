@@ -23,6 +23,7 @@ import numpy as np
 
 from .. import _core, sph
 from ..io import particles as particles_io
+from ..io import runstate
 from ..cases import CaseError, _Section
 from ..errors import check_name
 
@@ -211,7 +212,7 @@ def _last_snapshot(f):
     """Name of the last whole snapshot of an open run file (its time set and every field
     written), or None: a snapshot cut short by Ctrl-C or a kill is passed over."""
     names = sorted(f["snapshots"].keys()) if "snapshots" in f else []
-    need = SNAPSHOT_FIELDS[:7] + (() if "series" in f else ("gauges",))   # a killed run's series is the snapshot's
+    need = runstate.PARTICLE_FIELDS + (() if "series" in f else ("gauges",))   # a killed run's series is the snapshot's
     for name in reversed(names):
         g = f["snapshots"][name]
         if "time" in g.attrs and all(k in g for k in need):
@@ -219,13 +220,14 @@ def _last_snapshot(f):
     return None
 
 
-def _resume_source(final: Path, part: Path, case: SphCase):
-    """The file an interrupted run of this case continues from: the run file, or the temporary
-    one a killed run left (whichever holds the later whole snapshot). InputError when none."""
+def _resume_source(final: Path, part: Path, copy: Path, case: SphCase):
+    """The file an interrupted run of this case continues from: the run file, the temporary one
+    a killed run left, or the copy a resume of that read from (a resume killed in its turn);
+    whichever holds the latest whole snapshot. InputError when none."""
     import h5py
     from ..errors import InputError
     best, best_t = None, -math.inf
-    for path in (final, part):
+    for path in (final, part, copy):
         try:
             with h5py.File(path, "r") as f:
                 # files from before content_hash compare the text's hash
@@ -255,7 +257,7 @@ def _resume_state(src: Path):
         last_name = _last_snapshot(f)
         last = f["snapshots"][last_name]
         order = np.argsort(last["id"][:])
-        state = {k: last[k][:][order] for k in ("x", "y", "z", "vx", "vy", "vz", "rho")}
+        state = {k: last[k][:][order] for k in runstate.PARTICLE_FIELDS}
         state["time"] = float(last.attrs["time"])
         state["step"] = int(last.attrs["step"])
         state["snapshots"] = names.index(last_name) + 1
@@ -291,11 +293,12 @@ def _run_case(case, out, final, *, progress, vtk, resume):
     import h5py
     from .. import __version__
     tmp = out / f".{case.name}.h5.part"
+    copy = out / f".{case.name}.resume.h5"
     src = None
     if resume:
-        src = _resume_source(final, tmp, case)
+        src = _resume_source(final, tmp, copy, case)
         if src == tmp:   # a killed run's temporary file: read from it under another name
-            src = tmp.replace(out / f".{case.name}.resume.h5")
+            src = tmp.replace(copy)
     state = _resume_state(src) if resume else None
     ps = build_particles(case)
     sim = sph.make_simulation(case.settings, ps)
@@ -414,7 +417,7 @@ def _run_case(case, out, final, *, progress, vtk, resume):
         else:
             m.attrs["error"] = error
     os.replace(tmp, final)
-    if src is not None and src.name.endswith(".resume.h5"):
+    if src == copy:
         src.unlink()
     if error is not None:
         summary["error"] = error
