@@ -149,9 +149,10 @@ def _client(workers, scheduler):
         with client:
             yield client
         return
-    with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=_dashboard(),
+    dashboard = _dashboard()
+    with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=dashboard,
                       silence_logs=logging.CRITICAL) as cluster, Client(cluster) as client:
-        if client.dashboard_link and _dashboard():
+        if dashboard and client.dashboard_link:
             print(f"Dask dashboard: {client.dashboard_link}", file=sys.stderr)
         yield client
 
