@@ -183,6 +183,25 @@ def test_a_run_killed_in_its_first_segment_resumes_from_its_temporary_file(tmp_p
     assert sorted(x.name for x in out.iterdir()) == [".tiny.lock", "tiny.h5"]
 
 
+def test_a_run_killed_after_its_first_snapshot_resumes_with_its_first_gauge_sample(tmp_path):
+    # a .part holding only the snapshot at t = 0 (a kill right after it): the resumed run's
+    # series has every sample of the uninterrupted run's, the one at t = 0 among them
+    case = tmp_path / "tiny.toml"
+    case.write_text(TINY)
+    out = tmp_path / "o"
+    r = CliRunner().invoke(cli, ["simulate", str(case), "--out", str(out), "-q", "--no-vtk"])
+    assert r.exit_code == 0, r.output
+    with h5py.File(out / "tiny.h5") as f, h5py.File(out / ".tiny.h5.part", "w") as g:
+        ref = f["series/time"][:]
+        f.copy(f["case"], g, name="case")
+        f.copy(f["snapshots/00000"], g.create_group("snapshots"), name="00000")
+    (out / "tiny.h5").unlink()
+    r = CliRunner().invoke(cli, ["simulate", str(case), "--out", str(out), "-q", "--no-vtk", "--resume"])
+    assert r.exit_code == 0, r.output
+    with h5py.File(out / "tiny.h5") as f:
+        np.testing.assert_array_equal(f["series/time"][:], ref)
+
+
 def test_a_second_run_into_the_same_folder_is_refused_while_the_first_writes(tmp_path):
     # two runs of one case into one --out would share the .part file: the second one gets a
     # one-line error (exit 2) naming the first, and the first one's file is untouched

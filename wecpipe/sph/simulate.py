@@ -371,8 +371,8 @@ def _run_case(case, out, final, *, progress, vtk, resume):
                 gv[nm].append(v)
 
         if state is None:
+            gauges(sim)     # first, so that the first snapshot's kept series holds the t = 0 sample
             snapshot(sim)
-            gauges(sim)
             next_snap = case.output_interval
         else:
             # copy the whole snapshots of the interrupted run, then go on from the last one
