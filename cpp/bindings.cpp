@@ -170,6 +170,13 @@ PYBIND11_MODULE(_core, m) {
                  d["z"] = f.z; d["w"] = f.w; d["stuck"] = f.cs.stuck; d["direction"] = f.cs.direction;
                  return d;
              }, "a floating body's series (one entry per step, at its end) and state")
+        .def("set_smoothing", [](Simulation& s, Arr h) { s.set_smoothing(vec(h)); }, py::arg("h"),
+             "variable resolution: each particle's smoothing length, in id order (SPEC section 9)")
+        .def("set_levels", [](Simulation& s, IArr level, std::vector<double> lo, std::vector<double> hi) {
+                 s.set_levels(ivec(level), lo, hi);
+             }, py::arg("level"), py::arg("lo"), py::arg("hi"),
+             "two resolution levels: each particle's level (0, 1) in id order and the refinement box")
+        .def("passive", [](Simulation& s) { return arr(s.passive()); })
         .def("set_ghosts", [](Simulation& s, Arr ox, Arr oy, Arr oz) { s.set_ghosts(vec(ox), vec(oy), vec(oz)); },
              "mDBC ghost-node offsets r_ghost - r_k per particle, in the original order (0 0 0: none)")
         .def("restore", [](Simulation& s, Arr x, Arr y, Arr z, Arr vx, Arr vy, Arr vz, Arr rho, double t, std::int64_t n) {
@@ -193,6 +200,8 @@ PYBIND11_MODULE(_core, m) {
             d["vx"] = arr(s.vx); d["vy"] = arr(s.vy); d["vz"] = arr(s.vz);
             d["rho"] = arr(s.rho); d["mass"] = arr(s.mass); d["kind"] = arr(s.kind); d["id"] = arr(s.id);
             d["pressure"] = arr(s.pressures());
+            d["h"] = arr(s.smoothing());
+            if (!s.level.empty()) d["level"] = arr(s.level);
             return d;
         })
         .def("vorticity", [](Simulation& s) { auto v = s.vorticity(); auto a = arr(v); return a.reshape({(py::ssize_t)s.size(), (py::ssize_t)3}); })

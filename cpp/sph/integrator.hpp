@@ -13,9 +13,31 @@
 
 namespace wec::sph {
 
+// [SPH-7] with each particle's own h (variable resolution, SPEC section 9): the least over
+// fluid particles of sqrt(h_a / |f_a|) and h_a / (max(c0, 10 |v_a|) + h_a mu_a), times CFL;
+// low_dt is set when dt < 0.05 h_min / c0. One time step for all levels.
+inline double cfl_time_step_variable(const Particles& ps, const Rates& r, const Params& p, bool& low_dt) {
+    const std::int64_t n = static_cast<std::int64_t>(ps.size());
+    double dtmin = std::numeric_limits<double>::infinity(), hmin = p.h;
+#pragma omp parallel for reduction(min : dtmin, hmin)
+    for (std::int64_t a = 0; a < n; ++a) {
+        if (ps.kind[a] != FLUID) continue;
+        const double h = ps.hs[a], fz = r.az[a] + p.gravity;
+        const double f = std::sqrt(r.ax[a] * r.ax[a] + r.ay[a] * r.ay[a] + fz * fz);
+        const double v = std::sqrt(ps.vx[a] * ps.vx[a] + ps.vy[a] * ps.vy[a] + ps.vz[a] * ps.vz[a]);
+        const double dtf = f > 0 ? std::sqrt(h / f) : std::numeric_limits<double>::infinity();
+        dtmin = std::min(dtmin, std::min(dtf, h / (std::max(p.c0, 10.0 * v) + h * r.visc[a])));
+        hmin = std::min(hmin, h);
+    }
+    const double dt = p.cfl * dtmin;
+    low_dt = dt < 0.05 * hmin / p.c0;
+    return dt;
+}
+
 // [SPH-7]: dt = CFL min( sqrt(h / max|f_a|), h / (max(c0, 10 max|v_a|) + h max mu_ab) ) over
 // fluid particles, f_a without gravity. low_dt is set when dt < 0.05 h / c0.
 inline double cfl_time_step(const Particles& ps, const Rates& r, const Params& p, bool& low_dt) {
+    if (!ps.hs.empty()) return cfl_time_step_variable(ps, r, p, low_dt);
     const std::int64_t n = static_cast<std::int64_t>(ps.size());
     double fmax = 0, vmax = 0, mumax = 0;
 #pragma omp parallel for reduction(max : fmax, vmax, mumax)

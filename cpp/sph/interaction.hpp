@@ -29,12 +29,13 @@
 #include "sph/axisymmetric.hpp"
 #include "sph/bodies.hpp"
 #include "sph/equations.hpp"
+#include "sph/levels.hpp"
 #include "sph/mdbc.hpp"
 #include "sph/particles.hpp"
 
 namespace wec::sph {
 
-class Interaction : public MdbcBoundary {
+class Interaction : public Levels {
 public:
     std::vector<Body> bodies;
     double eos_b() const { return b_eos_; }
@@ -60,9 +61,19 @@ protected:
     // factor rho0 g / B (hyd, 0 for the other diffusion forms), the kernel factor F(r) of [SPH-1]
     // as fk_c (1 - q/2)^3, fk_c = -5 alpha_D / h^2, and the near-axis viscosity floor's axa
     // (0 off the axisymmetric mode, where pair_alpha returns alpha itself).
+    // Variable resolution (SPEC section 9): hs the per-particle smoothing lengths (nullptr when
+    // uniform), and what pair_scale needs for h_ab: c_dim, d3 and dif_c = dif / h; uni the
+    // uniform scale, which the uniform runs use unchanged.
     struct PairConsts {
         double h, c0, eta2, s2, inv_h, inv_2h, fk_c, alpha_v, axa, rho0, dif, hyd, axf;
         bool axi, mdbc, wrap;
+        const double* hs;
+        double c_dim, d3, dif_c;
+        PairScale uni;
+        // the pair's scale: h_ab's when the resolution varies, else the uniform one
+        PairScale at(double ha, std::int64_t b) const { return hs ? pair_scale(ha, hs[b], c_dim, d3) : uni; }
+        double dif_at(const PairScale& sc) const { return hs ? dif_c * sc.h : dif; }
+        double h_of(std::int64_t a) const { return hs ? hs[a] : h; }
     };
     PairConsts pair_consts() const {
         PairConsts k;
@@ -75,6 +86,10 @@ protected:
         const bool diffuse = p.diffusion != static_cast<int>(Diffusion::NONE) && p.delta > 0;
         k.dif = diffuse ? 2.0 * p.delta * p.h * p.c0 : 0.0;
         k.hyd = fourtakas ? p.rho0 * p.gravity / b_eos_ : 0.0;
+        k.hs = hs.size() == size() && !hs.empty() ? hs.data() : nullptr;
+        k.c_dim = kernel_c_dim(p.dim); k.d3 = p.dim == 3 ? 1.0 : 0.0;
+        k.dif_c = diffuse ? 2.0 * p.delta * p.c0 : 0.0;
+        k.uni = {k.h, k.inv_h, k.inv_2h, k.fk_c, kernel.alpha, k.eta2, k.s2};
         return k;
     }
 
@@ -83,14 +98,15 @@ protected:
     // [SPH-5], Fourtakas: what the series of rho^H_ab in x = hyd (z_a - z_b) misses where
     // |x| > 0.05, as the pair factor dif (series - exact) (-r2 F) / (r2 + eta2) of a's density
     // rate (times m_b / rho_b); 0 for the pairs the series serves and for list-skin pairs.
+    // s2 and eta2: (2h)^2 and eta^2 at the pair's h.
     double exact_hydrostatic_fix(double za, double zb, double r2, double hyd, double dif, double inv_h,
-                                 double fk_c) const {
+                                 double fk_c, double s2, double eta2) const {
         const double xh = hyd * (za - zb);
-        if (!(std::fabs(xh) > 0.05) || !(r2 < kernel.support2)) return 0.0;
+        if (!(std::fabs(xh) > 0.05) || !(r2 < s2)) return 0.0;
         const double t = std::max(0.0, 1.0 - 0.5 * std::sqrt(r2) * inv_h), fk = fk_c * t * t * t;
         const double series = hydrostatic_series(xh, p.rho0);
         const double exact = hydrostatic_density_difference(za, zb, p.rho0, p.gravity, b_eos_);
-        return dif * (series - exact) * (-r2 * fk) / (r2 + eta2_);
+        return dif * (series - exact) * (-r2 * fk) / (r2 + eta2);
     }
 
     // Params::half_pairs, interact's first pass (called by every thread of its parallel region;
@@ -106,8 +122,8 @@ protected:
                    PairList& bl) {
         const std::int64_t n = static_cast<std::int64_t>(size());
         const std::size_t nn = static_cast<std::size_t>(n);
-        double* hs = half_sums_.data() + static_cast<std::size_t>(tid) * HALF_SUMS * nn;
-        std::fill(hs, hs + HALF_SUMS * nn, 0.0);   // this thread's block: no other thread writes it
+        double* hsum = half_sums_.data() + static_cast<std::size_t>(tid) * HALF_SUMS * nn;
+        std::fill(hsum, hsum + HALF_SUMS * nn, 0.0);   // this thread's block: no other thread writes it
         const double h = pc.h, c0 = pc.c0, eta2 = pc.eta2, s2 = pc.s2, dif = pc.dif, hyd = pc.hyd, rho0 = pc.rho0;
         const bool mdbc = pc.mdbc, wrap = pc.wrap;
         const double axf = pc.axf, w_ring = pc.axi ? 1.0 : 0.0, w_area = pc.axi ? 0.0 : 1.0;
@@ -165,7 +181,7 @@ protected:
                 qz -= hoop_pair(axf, mb, dx, dz, fk);
                 if (b == a) continue;   // a's own image: a's end only
                 const double scb = momentum_pair(ma, ring_pressure(pr2s[b], pa_r2, sx * xa, ixs[b]), area, w_ring, w_area, pib, fk);
-                double* cb = hs + HALF_SUMS * b;
+                double* cb = hsum + HALF_SUMS * b;
                 cb[0] += continuity_pair(ma, vr, fk, kd, rhoa - rhob - hydrostatic_series(-xh, rho0), ma * inv_rhoa);
                 cb[1] -= scb * sx * dx; cb[2] -= scb * sy * dy; cb[3] -= scb * dz;
                 cb[4] -= hoop_pair(axf, ma, dx, dx, fk);
@@ -178,11 +194,12 @@ protected:
                     std::int64_t b;
                     double dx, dy, dz, r2, sx, sy;
                     pair_geometry(xa, ya, za, fe[k], wrap, b, dx, dy, dz, r2, sx, sy);
-                    ar += exact_hydrostatic_fix(za, zs[b], r2, hyd, dif, inv_h, fk_c) * (pms[b] * irs[b]);
-                    if (b != a) hs[HALF_SUMS * b] += exact_hydrostatic_fix(zs[b], za, r2, hyd, dif, inv_h, fk_c) * (ma * inv_rhoa);
+                    ar += exact_hydrostatic_fix(za, zs[b], r2, hyd, dif, inv_h, fk_c, s2, eta2) * (pms[b] * irs[b]);
+                    if (b != a)
+                        hsum[HALF_SUMS * b] += exact_hydrostatic_fix(zs[b], za, r2, hyd, dif, inv_h, fk_c, s2, eta2) * (ma * inv_rhoa);
                 }
             }
-            double* ca = hs + HALF_SUMS * a;
+            double* ca = hsum + HALF_SUMS * a;
             ca[0] += ar; ca[1] += ax; ca[2] += ay; ca[3] += az; ca[4] += qa; ca[5] += qz;
             ca[6] = std::max(ca[6], vm);
         }
@@ -233,7 +250,8 @@ protected:
         std::vector<double> bf(static_cast<std::size_t>(nthreads) * nb * 6, 0.0);
         if (static_cast<int>(fluid_pairs_.size()) < nthreads) { fluid_pairs_.resize(nthreads); bound_pairs_.resize(nthreads); }
         // the near-axis blend and area forms of [AX-2] (axi_momentum 1, 2) always gather
-        const bool half = p.half_pairs && !(axi && (p.axi_momentum == 1 || p.axi_momentum == 2));
+        // (variable resolution: the gather form, whose pairs take h_ab)
+        const bool half = p.half_pairs && !pc.hs && !(axi && (p.axi_momentum == 1 || p.axi_momentum == 2));
         const bool store = !reuse && (p.reuse_lists || half);
         if (reuse && !lists_.valid) throw std::logic_error("interact: no stored neighbour lists to reuse");
         const double cut = 2.0 * pc.h + list_skin();
@@ -265,9 +283,14 @@ protected:
                 } else {
                     fl.clear(); bl.clear();
                     // boundary particles see fluid only (boundary-boundary pairs do not interact)
-                    gather_pairs(a, !fluid_a, cut, margin, fl, bl);
+                    gather_pairs(a, !fluid_a, pc.hs ? list_cut(a) : cut, margin, fl, bl);
                     if (store) lists_.put(tid, a, fl, bl);
                     fe = fl.e.data(); nfl = fl.n; be = bl.e.data(); nbl = bl.n;
+                }
+                if (fluid_a && !passive_.empty() && passive_[a]) {
+                    // a passive particle (levels.hpp) takes its state from interpolate_passive
+                    rates_.ax[a] = rates_.ay[a] = rates_.az[a] = rates_.drho[a] = rates_.visc[a] = 0.0;
+                    continue;
                 }
                 if (fluid_a) fluid_rates(a, fe, nfl, be, nbl, pc, half, nthreads, record_bodies, mybf);
                 else dbc_rates(a, fe, nfl, pc);
@@ -281,10 +304,12 @@ protected:
     void dbc_rates(std::int64_t a, const std::int64_t* fe, std::size_t nfl, const PairConsts& pc) {
         double ar = 0, vmax = 0;
         const double xa = x[a], ya = y[a], za = z[a], vxa = vx[a], vya = vy[a], vza = vz[a];
+        const double ha = pc.h_of(a);
         for (std::size_t k = 0; k < nfl; ++k) {
-            const PairTerms q = pair_terms(xa, ya, za, vxa, vya, vza, fe[k], pc.wrap, pc.inv_h, pc.fk_c);
+            const PairScale sc = pc.at(ha, fe[k] & INDEX_MASK);
+            const PairTerms q = pair_terms(xa, ya, za, vxa, vya, vza, fe[k], pc.wrap, sc.inv_h, sc.fk_c);
             ar += mass_flux(pm_[q.b], q.vr, q.fk);
-            vmax = std::max(vmax, q.r2 < pc.s2 ? std::fabs(viscosity_mu(pc.h, q.vr, q.r2, pc.eta2)) : 0.0);
+            vmax = std::max(vmax, q.r2 < sc.s2 ? std::fabs(viscosity_mu(sc.h, q.vr, q.r2, sc.eta2)) : 0.0);
         }
         rates_.ax[a] = rates_.ay[a] = rates_.az[a] = 0.0;
         rates_.drho[a] = ar;
@@ -298,9 +323,10 @@ protected:
         const bool axi = pc.axi;
         const double xa = x[a];
         // Params::axi_momentum: the area form's weight beta (1 near the axis or everywhere)
-        const bool blend = axi && ((p.axi_momentum == 1 && xa < 2.0 * pc.h) || p.axi_momentum == 2);
+        const double ha = pc.h_of(a);
+        const bool blend = axi && ((p.axi_momentum == 1 && xa < 2.0 * ha) || p.axi_momentum == 2);
         const bool corr = axi && p.axi_momentum == 0;
-        const double beta = blend ? (p.axi_momentum == 2 ? 1.0 : 1.0 - xa / (2.0 * pc.h)) : 0.0, ring_w = 1.0 - beta;
+        const double beta = blend ? (p.axi_momentum == 2 ? 1.0 : 1.0 - xa / (2.0 * ha)) : 0.0, ring_w = 1.0 - beta;
         Sums s = half ? half_pair_sums(a, nthreads) : fluid_pair_sums(a, fe, nfl, pc, ring_w, beta);
         boundary_pair_sums(a, be, nbl, pc, corr, record_bodies, mybf, s);
         if (axi) {
@@ -338,11 +364,14 @@ protected:
     // in the lanes, with no branch on the pair (the mirror signs and the approaching-pair
     // viscosity as arithmetic; the periodic wrap only in the scalar twin of the loop). The
     // Fourtakas term takes its series here; the rare pairs outside its range are put right below.
+    // With variable resolution (pc.hs) each pair takes the constants at its h_ab (pair_scale).
     Sums fluid_pair_sums(std::int64_t a, const std::int64_t* fe, std::size_t nfl, const PairConsts& pc,
                          double ring_w, double beta) const {
-        const double h = pc.h, c0 = pc.c0, eta2 = pc.eta2, s2 = pc.s2, inv_h = pc.inv_h, fk_c = pc.fk_c;
-        const double dif = pc.dif, hyd = pc.hyd, axf = pc.axf, rho0 = pc.rho0;
-        const double alpha_v = pc.alpha_v, axa = pc.axa, inv_2h = pc.inv_2h;
+        const double c0 = pc.c0, hyd = pc.hyd, axf = pc.axf, rho0 = pc.rho0;
+        const double alpha_v = pc.alpha_v, axa = pc.axa, c_dim = pc.c_dim, d3 = pc.d3, dif_c = pc.dif_c;
+        const PairScale uni = pc.uni;
+        const double dif_u = pc.dif, ha = pc.h_of(a);
+        const double* hsp = pc.hs;
         const bool axi = pc.axi, wrap = pc.wrap;
         const double xa = x[a], ya = y[a], za = z[a], vxa = vx[a], vya = vy[a], vza = vz[a];
         const double rhoa = rho[a], pa = press_[a], pa_r2 = press_r2_[a], inv_rhoa = inv_rho_[a];
@@ -357,9 +386,16 @@ protected:
         // vectorizer): the area form in 2D and 3D, the ring form in the axisymmetric mode,
         // blended near the axis (axi_momentum 1) or the area form (2)
         const double w_ring = axi ? ring_w : 0.0, w_area = axi ? beta : 1.0;
-        auto fluid_pair = [&](std::int64_t e, auto wrap_tag) {
+        auto fluid_pair = [&](std::int64_t e, auto wrap_tag, auto varh_tag) {
+            PairScale hk = uni;   // the pair's kernel scale
+            double dif = dif_u;
+            if constexpr (decltype(varh_tag)::value) {
+                hk = pair_scale(ha, hsp[e & INDEX_MASK], c_dim, d3);
+                dif = dif_c * hk.h;
+            }
+            const double h = hk.h, eta2 = hk.eta2, s2 = hk.s2, inv_2h = hk.inv_2h;
             // wrap as a constant, so that the inlined pair_terms has no branch on the pair
-            const PairTerms q = pair_terms(xa, ya, za, vxa, vya, vza, e, decltype(wrap_tag)::value, inv_h, fk_c);
+            const PairTerms q = pair_terms(xa, ya, za, vxa, vya, vza, e, decltype(wrap_tag)::value, hk.inv_h, hk.fk_c);
             const std::int64_t b = q.b;
             const double dx = q.dx, dz = q.dz, r2 = q.r2, sx = q.sx, fk = q.fk, vr = q.vr;
             const double mb = pms[b], rhob = rhos[b];
@@ -384,19 +420,28 @@ protected:
             return c;
         };
         double ar = 0, ax = 0, ay = 0, az = 0, qa = 0, qz = 0, vm = 0.0, big = 0.0;
-        if (!wrap) {
+        auto loop = [&](auto wrap_tag, auto varh_tag) {
+            if constexpr (!decltype(wrap_tag)::value) {
 #pragma omp simd reduction(+ : ar, ax, ay, az, qa, qz, big) reduction(max : vm)
-            for (std::size_t k = 0; k < nfl; ++k) {
-                const FluidPair c = fluid_pair(fe[k], std::false_type{});
-                ar += c.ar; ax += c.ax; ay += c.ay; az += c.az; qa += c.qa; qz += c.qz;
-                vm = std::max(vm, c.vm); big += c.big;
+                for (std::size_t k = 0; k < nfl; ++k) {
+                    const FluidPair c = fluid_pair(fe[k], wrap_tag, varh_tag);
+                    ar += c.ar; ax += c.ax; ay += c.ay; az += c.az; qa += c.qa; qz += c.qz;
+                    vm = std::max(vm, c.vm); big += c.big;
+                }
+            } else {
+                for (std::size_t k = 0; k < nfl; ++k) {
+                    const FluidPair c = fluid_pair(fe[k], wrap_tag, varh_tag);
+                    ar += c.ar; ax += c.ax; ay += c.ay; az += c.az; qa += c.qa; qz += c.qz;
+                    vm = std::max(vm, c.vm); big += c.big;
+                }
             }
+        };
+        if (hsp) {
+            if (wrap) loop(std::true_type{}, std::true_type{});
+            else loop(std::false_type{}, std::true_type{});
         } else {
-            for (std::size_t k = 0; k < nfl; ++k) {
-                const FluidPair c = fluid_pair(fe[k], std::true_type{});
-                ar += c.ar; ax += c.ax; ay += c.ay; az += c.az; qa += c.qa; qz += c.qz;
-                vm = std::max(vm, c.vm); big += c.big;
-            }
+            if (wrap) loop(std::true_type{}, std::false_type{});
+            else loop(std::false_type{}, std::false_type{});
         }
         if (big > 0.0) {
             // |x| > 0.05 (c0 far below 10 sqrt(g d), or h large): the exact rho^H_ab in place of the series
@@ -404,7 +449,9 @@ protected:
                 std::int64_t b;
                 double dx, dy, dz, r2, sx, sy;
                 pair_geometry(xa, ya, za, fe[k], wrap, b, dx, dy, dz, r2, sx, sy);
-                ar += exact_hydrostatic_fix(za, z[b], r2, hyd, dif, inv_h, fk_c) * (pm_[b] * inv_rho_[b]);
+                const PairScale sc = pc.at(ha, b);
+                ar += exact_hydrostatic_fix(za, z[b], r2, hyd, pc.dif_at(sc), sc.inv_h, sc.fk_c, sc.s2, sc.eta2) *
+                      (pm_[b] * inv_rho_[b]);
             }
         }
         Sums s;
@@ -416,21 +463,22 @@ protected:
     // axisymmetric mode), added to s; their reaction is the force on the bodies (mybf).
     void boundary_pair_sums(std::int64_t a, const std::int64_t* be, std::size_t nbl, const PairConsts& pc, bool corr,
                             bool record_bodies, double* mybf, Sums& s) const {
-        const double h = pc.h, c0 = pc.c0, eta2 = pc.eta2, s2 = pc.s2;
+        const double c0 = pc.c0, ha = pc.h_of(a);
         const bool normal_walls = pc.mdbc && p.wall_force == 1;
         const double xa = x[a], ya = y[a], za = z[a], vxa = vx[a], vya = vy[a], vza = vz[a];
         const double rhoa = rho[a], pa = press_[a], pa_r2 = press_r2_[a], inv_rhoa = inv_rho_[a];
         const double inv_xa = pc.axi ? 1.0 / x[a] : 0.0;
         double ar = s.ar, ax = s.ax, ay = s.ay, az = s.az, vmax = s.vmax;
         for (std::size_t k = 0; k < nbl; ++k) {
-            const PairTerms q = pair_terms(xa, ya, za, vxa, vya, vza, be[k], pc.wrap, pc.inv_h, pc.fk_c);
+            const PairScale sc = pc.at(ha, be[k] & INDEX_MASK);
+            const PairTerms q = pair_terms(xa, ya, za, vxa, vya, vza, be[k], pc.wrap, sc.inv_h, sc.fk_c);
             const std::int64_t b = q.b;
             const double dx = q.dx, dy = q.dy, dz = q.dz, r2 = q.r2, sx = q.sx, sy = q.sy, fk = q.fk, vr = q.vr;
             const double mb = pm_[b], rhob = rho[b];
             ar += mass_flux(mb, vr, fk);
-            const double mu = viscosity_mu(h, vr, r2, eta2);
-            vmax = std::max(vmax, r2 < s2 ? std::fabs(mu) : 0.0);
-            const double alpha_ab = pair_alpha(pc.alpha_v, pc.axa, pc.inv_2h, std::min(xa, x[b]));
+            const double mu = viscosity_mu(sc.h, vr, r2, sc.eta2);
+            vmax = std::max(vmax, r2 < sc.s2 ? std::fabs(mu) : 0.0);
+            const double alpha_ab = pair_alpha(pc.alpha_v, pc.axa, sc.inv_2h, std::min(xa, x[b]));
             const double pib = alpha_ab != 0.0 ? viscosity_pi(vr, mu, -2.0 * c0 * alpha_ab, rhoa + rhob) : 0.0;
             const double sp = area_momentum_pair(mb, area_pressure(pa, press_[b], inv_rhoa, inv_rho_[b]), pib, fk);
             // the corrected ring form (axi_momentum 0), w = (r_b - r_a)/r_a: radially the ring

@@ -43,3 +43,31 @@ struct Kernel {
 };
 
 }  // namespace wec::sph
+
+namespace wec::sph {
+
+// Variable resolution (SPEC section 9): a pair of particles with smoothing lengths h_a, h_b
+// interacts through the kernel at the mean h_ab = (h_a + h_b) / 2, symmetric in a and b, so
+// every pair force stays antisymmetric and momentum is kept (Vacondio et al. 2013, CMAME 256).
+// The constants of [SPH-1], [SPH-3] and [SPH-5] at h_ab; c_dim = alpha_D h^dim (7 / 4 pi in
+// 2D, 21 / 16 pi in 3D), d3 = 1 in 3D and 0 in 2D (arithmetic, so the SIMD loop keeps no branch).
+struct PairScale {
+    double h, inv_h, inv_2h, fk_c, w_c, eta2, s2;
+};
+
+inline PairScale pair_scale(double ha, double hb, double c_dim, double d3) {
+    PairScale s;
+    s.h = 0.5 * (ha + hb);
+    s.inv_h = 1.0 / s.h;
+    s.inv_2h = 0.5 * s.inv_h;
+    const double ih2 = s.inv_h * s.inv_h;
+    s.w_c = c_dim * ih2 * (1.0 + d3 * (s.inv_h - 1.0));   // alpha_D = c_dim / h^dim
+    s.fk_c = -5.0 * s.w_c * ih2;
+    s.eta2 = 0.01 * s.h * s.h;
+    s.s2 = 4.0 * s.h * s.h;
+    return s;
+}
+
+inline double kernel_c_dim(int dim) { return dim == 3 ? 21.0 / (16.0 * M_PI) : 7.0 / (4.0 * M_PI); }
+
+}  // namespace wec::sph

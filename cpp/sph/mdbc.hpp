@@ -52,19 +52,27 @@ inline bool solve4(double m[4][4], double* rhs, double* out) {
 // The density of boundary particle k from the fluid neighbours of its ghost node:
 // geometry(entry, b, dx, dy, dz, r2) gives each list entry's particle and separation
 // r_g - r_b; pm, rho the pair masses and densities; (ogx, ogy, ogz) = r_g - r_k; w_c = alpha_D
-// and fk_c = -5 alpha_D / h^2 the kernel's constants ([SPH-1] inline, 0 beyond 2h).
+// and fk_c = -5 alpha_D / h^2 the kernel's constants ([SPH-1] inline, 0 beyond 2h). Variable
+// resolution (SPEC section 9): with hs, each pair takes them at the mean of hk (the wall
+// particle's) and h_b.
 template <class Geometry>
 inline double mdbc_wall_density(const std::int64_t* entries, std::size_t ng, Geometry&& geometry, const double* pm,
                                 const double* rho, double ogx, double ogy, double ogz, int dim, double rho0,
-                                double inv_h, double w_c, double fk_c) {
+                                double inv_h, double w_c, double fk_c, const double* hs = nullptr, double hk = 0.0) {
+    const double c_dim = kernel_c_dim(dim), d3 = dim == 3 ? 1.0 : 0.0;
     double m[4][4] = {{0}}, rhs[4] = {0, 0, 0, 0};   // in 2D the y row and column become identity
     double shep_num = 0, shep_den = 0;
     for (std::size_t k = 0; k < ng; ++k) {
         std::int64_t b;
         double dx, dy, dz, r2;
         geometry(entries[k], b, dx, dy, dz, r2);
-        const double q = std::sqrt(r2) * inv_h, t = std::max(0.0, 1.0 - 0.5 * q), t3 = t * t * t;
-        const double w = w_c * t3 * t * (2.0 * q + 1.0), fk = fk_c * t3;
+        double ih = inv_h, wc = w_c, fc = fk_c;
+        if (hs) {
+            const PairScale sc = pair_scale(hk, hs[b], c_dim, d3);
+            ih = sc.inv_h; wc = sc.w_c; fc = sc.fk_c;
+        }
+        const double q = std::sqrt(r2) * ih, t = std::max(0.0, 1.0 - 0.5 * q), t3 = t * t * t;
+        const double w = wc * t3 * t * (2.0 * q + 1.0), fk = fc * t3;
         const double mb = pm[b], vb = mb / rho[b];
         const double e[4] = {1.0, -dx, -dy, -dz};               // (1, x_b - x_g)
         const double g[4] = {w, dx * fk, dy * fk, dz * fk};     // (W, grad_g W)
@@ -101,6 +109,7 @@ protected:
         const double margin = stale_margin_;   // the grid may be a stage old
         const double cut = 2.0 * p.h + list_skin();
         const int nthreads = omp_get_max_threads();
+        const double* hsp = hs.size() == size() && !hs.empty() ? hs.data() : nullptr;
         if (static_cast<int>(fluid_pairs_.size()) < nthreads) { fluid_pairs_.resize(nthreads); bound_pairs_.resize(nthreads); }
         if (reuse && !ghost_lists_.valid) throw std::logic_error("boundary_pass: no stored ghost lists to reuse");
         const bool store = !reuse && p.reuse_lists;
@@ -121,7 +130,8 @@ protected:
                     ge = ghost_lists_.fluid(a); ng = static_cast<std::size_t>(ghost_lists_.nf[a]);
                 } else {
                     fl.clear(); unused.clear();   // a ghost's search takes fluid only: unused stays empty
-                    gather_pairs_at(xg, yg, zg, -1, true, cut, margin, fl, unused);
+                    gather_pairs_at(xg, yg, zg, -1, true, hsp ? list_cut(a) : cut, margin, fl, unused,
+                                    level.empty() ? -1 : level[a]);
                     if (store) ghost_lists_.put(tid, a, fl, unused);
                     ge = fl.e.data(); ng = fl.n;
                 }
@@ -130,7 +140,7 @@ protected:
                     pair_geometry(xg, yg, zg, e, wrap, b, dx, dy, dz, r2, sx, sy);
                 };
                 rho[a] = mdbc_wall_density(ge, ng, geometry, pm_, rho.data(), gx[a], gy[a], gz[a], p.dim, p.rho0,
-                                           inv_h, w_c, fk_c);
+                                           inv_h, w_c, fk_c, hsp, hsp ? hsp[a] : 0.0);
             }
         }
     }

@@ -60,6 +60,10 @@ struct Params {
     // evaluation (interaction.hpp); off: each pair from both ends in the SIMD gather loop.
     // Only the order of the sums differs (benchmarks/bench_half_pairs.py for the speed)
     bool half_pairs = true;
+    // two resolution levels (levels.hpp, SPEC section 9): fine particles (Particles::level 1)
+    // active inside the box [refine_lo, refine_hi] (y ignored in 2D), coarse ones outside it
+    bool refine_on = false;
+    double refine_lo[3] = {0, 0, 0}, refine_hi[3] = {0, 0, 0};
 };
 
 }  // namespace wec::sph

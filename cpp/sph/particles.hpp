@@ -18,6 +18,11 @@ struct Particles {
     std::vector<double> gx, gy, gz;   // mDBC: ghost-node offset r_ghost - r_k (0 0 0: none)
     std::vector<int> kind, body;      // Kind; body index of MOVING particles, -1 otherwise
     std::vector<std::int64_t> id;
+    // variable resolution (SPEC section 9): each particle's smoothing length; empty when every
+    // particle has Params::h (the uniform runs, whose loops never read it)
+    std::vector<double> hs;
+    // two resolution levels (levels.hpp): 0 coarse, 1 fine; empty for one level
+    std::vector<int> level;
 
     std::size_t size() const { return x.size(); }
 
@@ -27,7 +32,9 @@ struct Particles {
         for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &rho, &mass, &x0, &y0, &z0, &gx, &gy, &gz}) permute(order, *v, dtmp_);
         for (auto* v : extra)
             if (v->size() == x.size()) permute(order, *v, dtmp_);
+        if (hs.size() == x.size()) permute(order, hs, dtmp_);
         permute(order, kind, itmp_);
+        if (level.size() == x.size()) permute(order, level, itmp_);
         permute(order, body, itmp_);
         permute(order, id, ltmp_);
     }

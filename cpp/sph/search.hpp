@@ -56,7 +56,7 @@ protected:
     // with its particle) drifted by more than half the skin since they were gathered
     bool lists_reusable() const {
         return p.reuse_lists && lists_.valid && (p.boundary != 1 || ghost_lists_.valid) &&
-               2.0 * stale_margin_ <= list_skin();
+               2.0 * stale_margin_ <= list_skin() * skin_scale_;
     }
 
     // The mass the pair sums use: the particle mass in 2D and 3D (no copy), the area mass
@@ -97,6 +97,11 @@ protected:
     // the fastest flows and tens of steps where |v| << c0 / 10 (forced heave: about 0.01 c0);
     // step() checks the drift at every stage. The skin pairs (r > 2h) add exact zeros.
     double list_skin() const { return skin_; }
+    // Variable resolution: a's lists reach (2 + skin / h) h_a, the skin scaled with h_a, so a
+    // fine particle's lists hold its own kernel's pairs; they stay valid while no particle
+    // drifted by half the finest skin (skin_scale_ = h_min / h).
+    double skin_scale_ = 1.0;
+    double list_cut(std::int64_t a) const { return hs.empty() ? 2.0 * p.h + skin_ : (2.0 + skin_ / p.h) * hs[a]; }
 
     // Params::list_skin_auto: the skin for the lists about to be gathered. A skin s keeps lists
     // for L = s / (2 delta) stages, delta the largest drift per stage, and widens the pair loop
@@ -215,13 +220,15 @@ protected:
     // since the list stores might alias them).
     // Pairs within `cut` (2h, or 2h + skin for lists kept for the next stage), searched on a grid
     // that is `margin` stale.
+    // With two resolution levels (Particles::level) only the particles of a's level are kept.
     void gather_pairs(std::int64_t a, bool fluid_only, double cut, double margin, PairList& fl, PairList& bl) const {
-        gather_pairs_at(x[a], y[a], z[a], a, fluid_only, cut, margin, fl, bl);
+        gather_pairs_at(x[a], y[a], z[a], a, fluid_only, cut, margin, fl, bl, level.empty() ? -1 : level[a]);
     }
-    // ... of any point (self: a particle to leave out, -1 for none)
+    // ... of any point (self: a particle to leave out, -1 for none; lvl: the level kept, -1 all)
     void gather_pairs_at(double xa, double ya, double za, std::int64_t self, bool fluid_only, double cut,
-                         double margin, PairList& fl, PairList& bl) const {
+                         double margin, PairList& fl, PairList& bl, int lvl = -1) const {
         const double cut2 = cut * cut;
+        const int* lvs = lvl >= 0 && level.size() == size() ? level.data() : nullptr;
         const bool wrap = grid.periodic[0] || grid.periodic[1] || grid.periodic[2];
         for_image_ranges(xa, ya, za, self, fluid_only, cut + margin, cut,
                          [&](int mx, int my, double ox, double oy, std::int64_t skip, std::int64_t b0, std::int64_t b1) {
@@ -241,6 +248,7 @@ protected:
                 if (wrap) { dx = grid.wrap(dx, 0); dy = grid.wrap(dy, 1); dz = grid.wrap(dz, 2); }
                 const double r2 = dx * dx + dy * dy + dz * dz;
                 if (r2 >= s2 || b == skipl) continue;
+                if (lvs && lvs[b] != lvl) continue;
                 if (ks[b] == FLUID) fo[nf++] = b | fl_l;
                 else bo[nbd++] = b | fl_l;
             }

@@ -15,6 +15,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -80,6 +81,39 @@ public:
         sort();
     }
 
+    // Variable resolution (SPEC section 9): each particle's smoothing length, given in id order,
+    // every one in (0, Params::h]: Params::h, the largest, sets the grid's cells and the lists'
+    // reach, and pairs take the kernel at h_ab = (h_a + h_b) / 2 (kernel.hpp, pair_scale).
+    void set_smoothing(const std::vector<double>& h_by_id) {
+        if (h_by_id.size() != size()) throw std::invalid_argument("set_smoothing: one smoothing length per particle");
+        for (double h : h_by_id)
+            if (!(h > 0.0) || h > p.h * (1.0 + 1e-12))
+                throw std::invalid_argument("set_smoothing: every smoothing length must be in (0, Params::h]");
+        hs.resize(size());
+        for (std::size_t a = 0; a < size(); ++a) hs[a] = h_by_id[id[a]];
+        skin_scale_ = *std::min_element(hs.begin(), hs.end()) / p.h;
+        sort();
+    }
+    // Two resolution levels (levels.hpp): each particle's level (0 coarse, 1 fine) in id order,
+    // fine particles active inside the box [lo, hi] (y ignored in 2D).
+    void set_levels(const std::vector<int>& level_by_id, const std::vector<double>& lo, const std::vector<double>& hi) {
+        if (level_by_id.size() != size() || lo.size() != 3 || hi.size() != 3)
+            throw std::invalid_argument("set_levels: one level per particle and a box of 3 + 3 bounds");
+        level.resize(size());
+        for (std::size_t a = 0; a < size(); ++a) {
+            const int l = level_by_id[id[a]];
+            if (l != 0 && l != 1) throw std::invalid_argument("set_levels: a level is 0 (coarse) or 1 (fine)");
+            level[a] = l;
+        }
+        for (int d = 0; d < 3; ++d) { p.refine_lo[d] = lo[d]; p.refine_hi[d] = hi[d]; }
+        p.refine_on = true;
+        sort();
+    }
+    std::vector<int> passive() { update_passive(); return passive_; }
+
+    // each particle's smoothing length in the current order (Params::h for all when uniform)
+    std::vector<double> smoothing() const { return hs.empty() ? std::vector<double>(size(), p.h) : hs; }
+
     // One symplectic step (SPEC section 5): rates at t^n, predictor to t^n + dt/2, rates
     // there (the body force recorded), corrector; then bodies, damping zones, symmetry and
     // periodic images, the state check. The neighbour lists (and cell order) of an earlier
@@ -89,6 +123,7 @@ public:
         const bool reuse0 = lists_reusable();
         if (reuse0) ++list_reuses;
         else { choose_skin(); sort(); }
+        interpolate_passive();
         if (mdbc) boundary_pass(reuse0);
         const bool floating = any_floating(bodies);   // their predictor needs the force at t^n
         interact(floating, reuse0);
@@ -102,6 +137,7 @@ public:
         const bool reuse = lists_reusable();
         if (reuse) { refresh_pair_mass(); ++list_reuses; }
         else { choose_skin(); sort(); }
+        interpolate_passive();
         if (mdbc) boundary_pass(reuse);
         interact(true, reuse);
         record_body_forces(bodies, body_f_, time + h2);
@@ -142,7 +178,7 @@ public:
             double num = 0, den = 0;
             for_point_neighbours(px[g], py[g], pz[g], -1, true,
                                  [&](std::int64_t b, double, double, double, double r2, double, double, double) {
-                double w = kernel.w(std::sqrt(r2)) * pm_[b] / rho[b];
+                double w = kernel_w_of(b, r2) * pm_[b] / rho[b];
                 num += w * pressure(rho[b], p.rho0, b_eos_);
                 den += w;
             });
@@ -167,7 +203,7 @@ public:
                 double sum = 0.0;
                 for_point_neighbours(gx_[g], gy_[g], zq, -1, true,
                                      [&](std::int64_t b, double, double, double, double r2, double, double, double) {
-                    sum += kernel.w(std::sqrt(r2)) * pm_[b] / rho[b];
+                    sum += kernel_w_of(b, r2) * pm_[b] / rho[b];
                 });
                 if (sum >= 0.5) { wet = true; out[g] = zq; prev = sum; }
                 else if (wet) { out[g] += step * (prev - 0.5) / (prev - sum); break; }
@@ -185,7 +221,7 @@ public:
             if (kind[a] != FLUID) continue;
             double w[3] = {0, 0, 0};
             for_neighbours(a, [&](std::int64_t b, double dx, double dy, double dz, double r2, double fk, double sx, double sy) {
-                (void)r2;
+                if (!hs.empty()) fk = Kernel(0.5 * (hs[a] + hs[b]), p.dim).f(std::sqrt(r2));   // at h_ab
                 double vol = pm_[b] / rho[b];
                 double ux = sx * vx[b] - vx[a], uy = sy * vy[b] - vy[a], uz = vz[b] - vz[a];   // v_ba
                 // curl v ~ sum V_b v_ba x grad_a W_ab
@@ -244,6 +280,7 @@ public:
     // current order, acceleration (3 values) and density rate in double then in float:
     // {acc_d (3n), drho_d (n), acc_f (3n), drho_f (n)}; boundary particles carry zeros.
     std::vector<std::vector<double>> precision_study() {
+        if (!hs.empty()) throw std::logic_error("precision_study: uniform resolution only");
         sort();
         if (p.boundary == 1) boundary_pass();
         interact(false);
@@ -294,11 +331,16 @@ public:
 private:
     StepStart start_;   // the state at t^n (integrator.hpp)
 
+    // W(r) at particle b's own h (probes: the Shepard sums normalise the mix of levels)
+    double kernel_w_of(std::int64_t b, double r2) const {
+        return hs.empty() ? kernel.w(std::sqrt(r2)) : Kernel(hs[b], p.dim).w(std::sqrt(r2));
+    }
+
     void sort() { sort_by_cell({&start_.rho, &start_.vx, &start_.vy, &start_.vz}); }
 
     // [SPH-7]; the first step takes h / c0.
     double time_step() {
-        if (steps == 0) return p.h / p.c0;
+        if (steps == 0) return (hs.empty() ? p.h : *std::min_element(hs.begin(), hs.end())) / p.c0;
         bool low = false;
         const double dt = cfl_time_step(*this, rates_, p, low);
         if (low) ++dt_warnings;

@@ -121,6 +121,11 @@ class ParticleSet:
     body: np.ndarray
     nbodies: int = 0
     ghost: np.ndarray | None = None   # mDBC: r_ghost - r_k per particle (zeros: none)
+    # variable resolution (SPEC section 9): each particle's smoothing length (None: all the
+    # settings' h, which must be the largest of them)
+    h: np.ndarray | None = None
+    # two resolution levels (refine.py): 0 coarse, 1 fine per particle (None: one level)
+    level: np.ndarray | None = None
 
     @property
     def n(self):

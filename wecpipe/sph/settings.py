@@ -5,6 +5,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numpy as np
+
 from .particles import ParticleSet, smoothing_length
 
 DIFFUSION = {"none": 0, "molteni": 1, "fourtakas": 2}
@@ -57,6 +59,9 @@ class SolverSettings:
     # normal is the ghost offset's direction, true only where the ghost mirrors through a face;
     # see Params::wall_force and docs/validation.md, "Wall roughness")
     wall_force: str = "pair"
+    # two resolution levels (refine.py, cpp/sph/levels.hpp): the refinement box (lo, hi), where
+    # the fine particles (ParticleSet.level 1) are active; () for one level
+    refine_box: tuple = ()
 
     @property
     def h(self):
@@ -121,4 +126,11 @@ def make_simulation(settings: SolverSettings, particles: ParticleSet):
                            ps.rho, ps.mass, ps.kind, ps.body, ps.nbodies)
     if ps.ghost is not None:
         sim.set_ghosts(ps.ghost[:, 0], ps.ghost[:, 1], ps.ghost[:, 2])
+    if ps.h is not None:
+        sim.set_smoothing(np.asarray(ps.h, float))
+    if ps.level is not None:
+        if not settings.refine_box:
+            raise ValueError("particles with levels need SolverSettings.refine_box")
+        lo, hi = settings.refine_box
+        sim.set_levels(np.asarray(ps.level, np.int32), [float(v) for v in lo], [float(v) for v in hi])
     return sim

@@ -1,0 +1,112 @@
+// Two resolution levels coupled through passive particles (SPEC section 9; adaptive particle
+// refinement, Barcarolo et al. 2014, JCP 273; Chiron et al. 2018, JCP 354). Level 1 (fine,
+// h_1) fills the refinement box and a guard band around it; level 0 (coarse, h_0) fills the
+// whole domain. A particle interacts with particles of its own level only, so every sum is a
+// uniform-resolution SPH sum (a kernel that changes h within its support breaks the pressure
+// term's zeroth-order consistency: benchmarks/refine_hydrostatic.py measures that scheme).
+// Fine particles are active inside the box and coarse ones outside it; the others are
+// passive: their velocity and density are interpolated, to first order (moving least squares
+// on the other level's active particles, exact for linear fields, so hydrostatic pressure
+// crosses the box edge undisturbed), before each stage, and they move with that velocity. The
+// body lies inside the box: its force is the exact reaction of the fine fluid.
+#pragma once
+
+#include <omp.h>
+
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "sph/mdbc.hpp"
+
+namespace wec::sph {
+
+// Moving least squares at a point from neighbours: the value and gradient of rho, vx, vy, vz
+// fitted to first order with kernel weights (the moment matrix of mdbc_wall_density); the
+// Shepard average where the matrix is singular. add(b, dx, dy, dz, w, fk) is called per pair.
+struct MlsFit {
+    double m[4][4] = {{0}}, rhs[4][4] = {{0}};   // rhs[field][row]
+    double shep[4] = {0, 0, 0, 0}, den = 0.0;
+    void add(double vol, double w, double fk, double dx, double dy, double dz, const double f[4]) {
+        const double e[4] = {1.0, -dx, -dy, -dz};
+        const double g[4] = {w, dx * fk, dy * fk, dz * fk};
+        for (int i = 0; i < 4; ++i) {
+            for (int j = 0; j < 4; ++j) m[i][j] += vol * g[i] * e[j];
+            for (int k = 0; k < 4; ++k) rhs[k][i] += vol * f[k] * g[i];
+        }
+        for (int k = 0; k < 4; ++k) shep[k] += vol * w * f[k];
+        den += vol * w;
+    }
+    // the fitted values at the point; false when nothing was in reach
+    bool solve(int dim, double out[4]) {
+        if (!(den > 0.0)) return false;
+        if (dim == 2) { m[2][0] = m[2][1] = m[2][3] = 0; m[0][2] = m[1][2] = m[3][2] = 0; m[2][2] = 1; }
+        for (int k = 0; k < 4; ++k) {
+            double a[4][4], r[4], sol[4];
+            for (int i = 0; i < 4; ++i) { for (int j = 0; j < 4; ++j) a[i][j] = m[i][j]; r[i] = rhs[k][i]; }
+            if (dim == 2) r[2] = 0.0;
+            out[k] = solve4(a, r, sol) ? sol[0] : shep[k] / den;
+        }
+        return true;
+    }
+};
+
+class Levels : public MdbcBoundary {
+protected:
+    std::vector<int> passive_;   // per particle in the current order: 1 passive, 0 active
+
+    bool two_levels() const { return p.refine_on && level.size() == size() && !level.empty(); }
+
+    bool in_refine_box(std::int64_t a) const {
+        const double c[3] = {x[a], y[a], z[a]};
+        for (int d = 0; d < 3; ++d) {
+            if (p.dim == 2 && d == 1) continue;
+            if (c[d] < p.refine_lo[d] || c[d] > p.refine_hi[d]) return false;
+        }
+        return true;
+    }
+
+    // Which fluid particles are passive now: fine outside the box, coarse inside it.
+    void update_passive() {
+        const std::int64_t n = static_cast<std::int64_t>(size());
+        passive_.assign(n, 0);
+        if (!two_levels()) return;
+#pragma omp parallel for schedule(static)
+        for (std::int64_t a = 0; a < n; ++a)
+            if (kind[a] == FLUID) passive_[a] = (level[a] == 1) != in_refine_box(a) ? 1 : 0;
+    }
+
+    // The passive particles' density and velocity from the other level's active particles
+    // within 2 h_0 (the coarse kernel, which both levels sample well).
+    void interpolate_passive() {
+        update_passive();
+        if (!two_levels()) return;
+        const std::int64_t n = static_cast<std::int64_t>(size());
+        const Kernel k0(p.h, p.dim);
+        std::vector<double> out(4 * static_cast<std::size_t>(n));
+#pragma omp parallel for schedule(dynamic, 64)
+        for (std::int64_t a = 0; a < n; ++a) {
+            if (!passive_[a]) continue;
+            MlsFit fit;
+            for_point_pairs(x[a], y[a], z[a], a, true,
+                            [&](std::int64_t b, double dx, double dy, double dz, double r2, double sx, double sy) {
+                if (level[b] == level[a] || passive_[b]) return;
+                const double r = std::sqrt(r2), f[4] = {rho[b], sx * vx[b], sy * vy[b], vz[b]};
+                fit.add(pm_[b] / rho[b], k0.w(r), k0.f(r), dx, dy, dz, f);
+            });
+            double v[4];
+            if (fit.solve(p.dim, v)) {
+                for (int c = 0; c < 4; ++c) out[4 * a + c] = v[c];
+            } else {
+                out[4 * a] = rho[a]; out[4 * a + 1] = vx[a]; out[4 * a + 2] = vy[a]; out[4 * a + 3] = vz[a];
+            }
+        }
+#pragma omp parallel for schedule(static)
+        for (std::int64_t a = 0; a < n; ++a) {
+            if (!passive_[a]) continue;
+            rho[a] = out[4 * a]; vx[a] = out[4 * a + 1]; vy[a] = out[4 * a + 2]; vz[a] = out[4 * a + 3];
+        }
+    }
+};
+
+}  // namespace wec::sph
