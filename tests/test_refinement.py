@@ -131,3 +131,40 @@ def test_hydrostatic_tank_with_a_refined_box_stays_at_rest():
             ratios[i, j] = (p[near].mean() - 1000 * 9.81 * zq) / (1000 * 9.81 * (depth - zq))
     assert np.all(np.abs(ratios - 1.0) < 0.02), ratios
     assert np.all(np.ptp(ratios, axis=1) < 0.005), ratios
+
+
+def test_rebuild_adds_children_and_carries_the_run_on():
+    # a running two-level tank whose band lost the fine fluid of one coarse cell: rebuild()
+    # gives a simulation with that cell's four children, the same time and step count, the
+    # boundary particles unchanged, and the fluid's mass grown by exactly the parent's mass
+    # (the parent stays: passive or active, it is the coarse level's)
+    width, depth, dp = 0.6, 0.3, 0.02
+    lo, hi = (0.2, 0.0, 0.08), (0.4, 0.0, 0.22)
+    st = sph.SolverSettings(dim=2, dp=dp, c0=20 * math.sqrt(9.81 * depth), lo=(0, 0, 0),
+                            hi=(width, 0, 1.5 * depth), refine_box=(lo, hi))
+    ref = refine.Refinement(lo, hi, dp, 2)
+    coarse = sph.lattice((0, 0, 0), (width, 0, depth), dp, 2)
+    fine = refine.fine_points(coarse, ref)
+    cell = np.max(np.abs(fine[:, [0, 2]] - [0.19, 0.15]), axis=1) < 0.01
+    fine = fine[~cell]
+    wa = sph.box_walls((0, 0, 0), (width, 0, 1.5 * depth), dp, 2, sph.wall_layers(dp, 2))
+    ps = sph.assemble([(wa, 1, -1), (np.concatenate([coarse, fine]), 0, -1)], dp, 2, 1000.0, 9.81, st.eos_b, depth)
+    level = np.concatenate([np.zeros(len(wa) + len(coarse), np.int32), np.ones(len(fine), np.int32)])
+    ps.mass[level == 1] = 1000.0 * ref.dp_fine ** 2
+    ps.h, ps.level = refine.smoothing(level, ref), level
+    sim = sph.make_simulation(st, ps)
+    for _ in range(5):
+        sim.step()
+    new, res = refine.rebuild(sim, ps, ref, lambda p: sph.make_simulation(st, p))
+    assert res.created == 1 and res.removed == 0
+    assert new is not sim and new.size == sim.size + 4
+    assert new.time == sim.time and new.steps == sim.steps
+    a0, a1 = sim.arrays(), new.arrays()
+    o0, o1 = np.argsort(a0["id"]), np.argsort(a1["id"])
+    f0, f1 = a0["kind"][o0] == 0, a1["kind"][o1] == 0
+    np.testing.assert_array_equal(a1["x"][o1][~f1], a0["x"][o0][~f0])
+    np.testing.assert_allclose(a1["mass"][o1][f1].sum() - a0["mass"][o0][f0].sum(), 1000.0 * dp ** 2, rtol=1e-9)
+    assert np.sum(np.asarray(a1["level"]) == 1) == np.sum(level == 1) + 4
+    same, res2 = refine.rebuild(new, ps, ref, lambda p: sph.make_simulation(st, p))
+    assert same is new and res2.created == 0 and res2.removed == 0
+    new.step()

@@ -68,10 +68,13 @@ protected:
         double h, c0, eta2, s2, inv_h, inv_2h, fk_c, alpha_v, axa, rho0, dif, hyd, axf;
         bool axi, mdbc, wrap;
         const double* hs;
+        bool same_level;   // two levels: every pair's ends have one h, a's
         double c_dim, d3, dif_c;
         PairScale uni;
         // the pair's scale: h_ab's when the resolution varies, else the uniform one
-        PairScale at(double ha, std::int64_t b) const { return hs ? pair_scale(ha, hs[b], c_dim, d3) : uni; }
+        PairScale at(double ha, std::int64_t b) const {
+            return hs ? pair_scale(ha, same_level ? ha : hs[b], c_dim, d3) : uni;
+        }
         double dif_at(const PairScale& sc) const { return hs ? dif_c * sc.h : dif; }
         double h_of(std::int64_t a) const { return hs ? hs[a] : h; }
     };
@@ -87,6 +90,7 @@ protected:
         k.dif = diffuse ? 2.0 * p.delta * p.h * p.c0 : 0.0;
         k.hyd = fourtakas ? p.rho0 * p.gravity / b_eos_ : 0.0;
         k.hs = hs.size() == size() && !hs.empty() ? hs.data() : nullptr;
+        k.same_level = k.hs && two_levels();
         k.c_dim = kernel_c_dim(p.dim); k.d3 = p.dim == 3 ? 1.0 : 0.0;
         k.dif_c = diffuse ? 2.0 * p.delta * p.c0 : 0.0;
         k.uni = {k.h, k.inv_h, k.inv_2h, k.fk_c, kernel.alpha, k.eta2, k.s2};
@@ -124,10 +128,10 @@ protected:
         const std::size_t nn = static_cast<std::size_t>(n);
         double* hsum = half_sums_.data() + static_cast<std::size_t>(tid) * HALF_SUMS * nn;
         std::fill(hsum, hsum + HALF_SUMS * nn, 0.0);   // this thread's block: no other thread writes it
-        const double h = pc.h, c0 = pc.c0, eta2 = pc.eta2, s2 = pc.s2, dif = pc.dif, hyd = pc.hyd, rho0 = pc.rho0;
+        const double c0 = pc.c0, hyd = pc.hyd, rho0 = pc.rho0;
         const bool mdbc = pc.mdbc, wrap = pc.wrap;
         const double axf = pc.axf, w_ring = pc.axi ? 1.0 : 0.0, w_area = pc.axi ? 0.0 : 1.0;
-        const double inv_h = pc.inv_h, fk_c = pc.fk_c, alpha_v = pc.alpha_v, axa = pc.axa, inv_2h = pc.inv_2h;
+        const double alpha_v = pc.alpha_v, axa = pc.axa;
         const double* xs = x.data();
         const double* zs = z.data();
         const double* rhos = rho.data();
@@ -149,10 +153,14 @@ protected:
             if (reuse) {
                 fe = lists_.fluid(a); nfl = static_cast<std::size_t>(lists_.nf[a]);
             } else {
-                gather_half_list(a, fluid_a, store, cut, margin, tid, fl, bl);
+                gather_half_list(a, fluid_a, store, pc.hs ? list_cut(a) : cut, margin, tid, fl, bl);
                 fe = fl.e.data(); nfl = fl.n;
             }
             if (!fluid_a) continue;
+            // a's kernel scale; with two levels a pair's ends share it (pairs keep to one level)
+            const PairScale sa = pc.hs ? pair_scale(hs[a], hs[a], pc.c_dim, pc.d3) : pc.uni;
+            const double h = sa.h, eta2 = sa.eta2, s2 = sa.s2, inv_h = sa.inv_h, fk_c = sa.fk_c, inv_2h = sa.inv_2h;
+            const double dif = pc.hs ? pc.dif_c * sa.h : pc.dif;
             const double xa = x[a], ya = y[a], za = z[a], vxa = vx[a], vya = vy[a], vza = vz[a];
             const double rhoa = rho[a], pa = press_[a], pa_r2 = press_r2_[a], inv_rhoa = inv_rho_[a];
             const double inv_xa = ixs[a], ma = pms[a];
@@ -250,8 +258,8 @@ protected:
         std::vector<double> bf(static_cast<std::size_t>(nthreads) * nb * 6, 0.0);
         if (static_cast<int>(fluid_pairs_.size()) < nthreads) { fluid_pairs_.resize(nthreads); bound_pairs_.resize(nthreads); }
         // the near-axis blend and area forms of [AX-2] (axi_momentum 1, 2) always gather
-        // (variable resolution: the gather form, whose pairs take h_ab)
-        const bool half = p.half_pairs && !pc.hs && !(axi && (p.axi_momentum == 1 || p.axi_momentum == 2));
+        // (per-particle smoothing across levels: the gather form, whose pairs take h_ab)
+        const bool half = p.half_pairs && (!pc.hs || pc.same_level) && !(axi && (p.axi_momentum == 1 || p.axi_momentum == 2));
         const bool store = !reuse && (p.reuse_lists || half);
         if (reuse && !lists_.valid) throw std::logic_error("interact: no stored neighbour lists to reuse");
         const double cut = 2.0 * pc.h + list_skin();
@@ -369,9 +377,11 @@ protected:
                          double ring_w, double beta) const {
         const double c0 = pc.c0, hyd = pc.hyd, axf = pc.axf, rho0 = pc.rho0;
         const double alpha_v = pc.alpha_v, axa = pc.axa, c_dim = pc.c_dim, d3 = pc.d3, dif_c = pc.dif_c;
-        const PairScale uni = pc.uni;
-        const double dif_u = pc.dif, ha = pc.h_of(a);
-        const double* hsp = pc.hs;
+        const double ha = pc.h_of(a);
+        // two levels: a's scale serves every pair (the uniform loop with it); else h_ab per pair
+        const PairScale uni = pc.same_level ? pair_scale(ha, ha, c_dim, d3) : pc.uni;
+        const double dif_u = pc.same_level ? dif_c * ha : pc.dif;
+        const double* hsp = pc.same_level ? nullptr : pc.hs;
         const bool axi = pc.axi, wrap = pc.wrap;
         const double xa = x[a], ya = y[a], za = z[a], vxa = vx[a], vya = vy[a], vza = vz[a];
         const double rhoa = rho[a], pa = press_[a], pa_r2 = press_r2_[a], inv_rhoa = inv_rho_[a];

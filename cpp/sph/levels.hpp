@@ -5,14 +5,15 @@
 // uniform-resolution SPH sum (a kernel that changes h within its support breaks the pressure
 // term's zeroth-order consistency: benchmarks/refine_hydrostatic.py measures that scheme).
 // Fine particles are active inside the box and coarse ones outside it; the others are
-// passive: their velocity and density are interpolated, to first order (moving least squares
-// on the other level's active particles, exact for linear fields, so hydrostatic pressure
-// crosses the box edge undisturbed), before each stage, and they move with that velocity. The
+// passive: their density (to first order: moving least squares on the other level's active
+// particles, exact for linear fields, so hydrostatic pressure crosses the box edge
+// undisturbed) and velocity are interpolated before each stage, and they move with it. The
 // body lies inside the box: its force is the exact reaction of the fine fluid.
 #pragma once
 
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -23,16 +24,20 @@ namespace wec::sph {
 
 // Moving least squares at a point from neighbours: the value and gradient of rho, vx, vy, vz
 // fitted to first order with kernel weights (the moment matrix of mdbc_wall_density); the
-// Shepard average where the matrix is singular. add(b, dx, dy, dz, w, fk) is called per pair.
+// Shepard average where the matrix is singular, and for the velocity unless
+// Params::refine_mls_velocity (first order there made a standing wave through the box's edges
+// grow, the Shepard average damps it: benchmarks/refine_standing_wave.py, docs/refinement.md).
+// add(vol, w, fk, dx, dy, dz, f) is called per pair.
 struct MlsFit {
     double m[4][4] = {{0}}, rhs[4][4] = {{0}};   // rhs[field][row]
     double shep[4] = {0, 0, 0, 0}, den = 0.0;
+    bool shep_vel = false;   // the velocity's Shepard average (Params::refine_mls_velocity off)
     void add(double vol, double w, double fk, double dx, double dy, double dz, const double f[4]) {
         const double e[4] = {1.0, -dx, -dy, -dz};
         const double g[4] = {w, dx * fk, dy * fk, dz * fk};
         for (int i = 0; i < 4; ++i) {
             for (int j = 0; j < 4; ++j) m[i][j] += vol * g[i] * e[j];
-            for (int k = 0; k < 4; ++k) rhs[k][i] += vol * f[k] * g[i];
+            for (int k = 0; k < (shep_vel ? 1 : 4); ++k) rhs[k][i] += vol * f[k] * g[i];
         }
         for (int k = 0; k < 4; ++k) shep[k] += vol * w * f[k];
         den += vol * w;
@@ -41,14 +46,45 @@ struct MlsFit {
     bool solve(int dim, double out[4]) {
         if (!(den > 0.0)) return false;
         if (dim == 2) { m[2][0] = m[2][1] = m[2][3] = 0; m[0][2] = m[1][2] = m[3][2] = 0; m[2][2] = 1; }
-        for (int k = 0; k < 4; ++k) {
-            double a[4][4], r[4], sol[4];
-            for (int i = 0; i < 4; ++i) { for (int j = 0; j < 4; ++j) a[i][j] = m[i][j]; r[i] = rhs[k][i]; }
-            if (dim == 2) r[2] = 0.0;
-            out[k] = solve4(a, r, sol) ? sol[0] : shep[k] / den;
-        }
+        const int nf = shep_vel ? 1 : 4;   // the fields fitted to first order
+        if (dim == 2)
+            for (int k = 0; k < nf; ++k) rhs[k][2] = 0.0;
+        double sol[4][4];
+        const bool ok = solve4_many(m, rhs, nf, sol);
+        for (int k = 0; k < 4; ++k) out[k] = ok && k < nf ? sol[k][0] : shep[k] / den;
         return true;
     }
+
+private:
+    // solve4 (mdbc.hpp) for nf right-hand sides at once: one elimination
+    static bool solve4_many(double mm[4][4], double rr[4][4], int nf, double sol[4][4]) {
+        double a[4][8];
+        for (int i = 0; i < 4; ++i) {
+            double s = 0;
+            for (int j = 0; j < 4; ++j) { a[i][j] = mm[i][j]; s = std::max(s, std::fabs(mm[i][j])); }
+            if (s == 0) return false;
+            for (int k = 0; k < nf; ++k) a[i][4 + k] = rr[k][i];
+            for (int j = 0; j < 4 + nf; ++j) a[i][j] /= s;
+        }
+        for (int c = 0; c < 4; ++c) {
+            int piv = c;
+            for (int r = c + 1; r < 4; ++r) if (std::fabs(a[r][c]) > std::fabs(a[piv][c])) piv = r;
+            if (std::fabs(a[piv][c]) < 1e-3) return false;   // ill-conditioned: Shepard instead
+            if (piv != c) for (int j = 0; j < 4 + nf; ++j) std::swap(a[c][j], a[piv][j]);
+            for (int r = c + 1; r < 4; ++r) {
+                const double f = a[r][c] / a[c][c];
+                for (int j = c; j < 4 + nf; ++j) a[r][j] -= f * a[c][j];
+            }
+        }
+        for (int k = 0; k < nf; ++k)
+            for (int c = 3; c >= 0; --c) {
+                double v = a[c][4 + k];
+                for (int j = c + 1; j < 4; ++j) v -= a[c][j] * sol[k][j];
+                sol[k][c] = v / a[c][c];
+            }
+        return true;
+    }
+public:
 };
 
 class Levels : public MdbcBoundary {
@@ -88,6 +124,7 @@ protected:
         for (std::int64_t a = 0; a < n; ++a) {
             if (!passive_[a]) continue;
             MlsFit fit;
+            fit.shep_vel = !p.refine_mls_velocity;
             for_point_pairs(x[a], y[a], z[a], a, true,
                             [&](std::int64_t b, double dx, double dy, double dz, double r2, double sx, double sy) {
                 if (level[b] == level[a] || passive_[b]) return;

@@ -97,11 +97,14 @@ protected:
     // the fastest flows and tens of steps where |v| << c0 / 10 (forced heave: about 0.01 c0);
     // step() checks the drift at every stage. The skin pairs (r > 2h) add exact zeros.
     double list_skin() const { return skin_; }
-    // Variable resolution: a's lists reach (2 + skin / h) h_a, the skin scaled with h_a, so a
-    // fine particle's lists hold its own kernel's pairs; they stay valid while no particle
-    // drifted by half the finest skin (skin_scale_ = h_min / h).
+    // Variable resolution: a's lists reach the largest 2 h_ab of its pairs, h_a + h (2 h_a with
+    // two levels, whose pairs keep to one level), and a skin scaled with h_a; they stay valid
+    // while no particle drifted by half the finest skin (skin_scale_ = h_min / h).
     double skin_scale_ = 1.0;
-    double list_cut(std::int64_t a) const { return hs.empty() ? 2.0 * p.h + skin_ : (2.0 + skin_ / p.h) * hs[a]; }
+    double list_cut(std::int64_t a) const {
+        if (hs.empty()) return 2.0 * p.h + skin_;
+        return (level.empty() ? hs[a] + p.h : 2.0 * hs[a]) + skin_ * hs[a] / p.h;
+    }
 
     // Params::list_skin_auto: the skin for the lists about to be gathered. A skin s keeps lists
     // for L = s / (2 delta) stages, delta the largest drift per stage, and widens the pair loop

@@ -137,7 +137,7 @@ public:
         const bool reuse = lists_reusable();
         if (reuse) { refresh_pair_mass(); ++list_reuses; }
         else { choose_skin(); sort(); }
-        interpolate_passive();
+        update_passive();   // (the passive particles keep the state interpolated at t^n)
         if (mdbc) boundary_pass(reuse);
         interact(true, reuse);
         record_body_forces(bodies, body_f_, time + h2);
@@ -174,10 +174,12 @@ public:
     std::vector<double> probe_pressure(const std::vector<double>& px, const std::vector<double>& py,
                                        const std::vector<double>& pz) {
         std::vector<double> out(px.size(), std::numeric_limits<double>::quiet_NaN());
+        update_passive();   // two levels: the active particles only (each place is one level's)
         for (std::size_t g = 0; g < px.size(); ++g) {
             double num = 0, den = 0;
             for_point_neighbours(px[g], py[g], pz[g], -1, true,
                                  [&](std::int64_t b, double, double, double, double r2, double, double, double) {
+                if (passive_[b]) return;
                 double w = kernel_w_of(b, r2) * pm_[b] / rho[b];
                 num += w * pressure(rho[b], p.rho0, b_eos_);
                 den += w;
@@ -195,6 +197,7 @@ public:
                                           double z_bottom, double z_top) {
         std::vector<double> out(gx_.size(), std::numeric_limits<double>::quiet_NaN());
         const double step = 0.25 * p.dp;
+        update_passive();   // two levels: the active particles only
 #pragma omp parallel for schedule(dynamic, 1)
         for (std::int64_t g = 0; g < static_cast<std::int64_t>(gx_.size()); ++g) {
             bool wet = false;
@@ -203,6 +206,7 @@ public:
                 double sum = 0.0;
                 for_point_neighbours(gx_[g], gy_[g], zq, -1, true,
                                      [&](std::int64_t b, double, double, double, double r2, double, double, double) {
+                    if (passive_[b]) return;
                     sum += kernel_w_of(b, r2) * pm_[b] / rho[b];
                 });
                 if (sum >= 0.5) { wet = true; out[g] = zq; prev = sum; }

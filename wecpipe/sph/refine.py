@@ -161,3 +161,45 @@ def smoothing(level, ref: Refinement):
     """Each particle's smoothing length from its level."""
     return np.where(np.asarray(level) == FINE, ref.h_fine, ref.h)
 
+def particle_set(base, res: LevelsPass, ref: Refinement):
+    """The ParticleSet after a pass: the boundary particles are base's, in its order and at its
+    rest positions (bodies move from them; restore() then places everything), the fluid the
+    pass's, with each particle's level and smoothing length."""
+    from .particles import ParticleSet
+    bnd = base.kind != FLUID
+    n_b = int(np.sum(bnd))
+    if int(np.sum(res.kind != FLUID)) != n_b:
+        raise ValueError("levels: the state's boundary particles are not this set-up's")
+    pos = res.pos.copy()
+    pos[:n_b] = base.pos[bnd]
+    body = np.full(len(pos), -1, np.int32)
+    body[:n_b] = base.body[bnd]
+    ghost = np.zeros_like(pos)
+    if base.ghost is not None:
+        ghost[:n_b] = base.ghost[bnd]
+    level = res.level.astype(np.int32)
+    return ParticleSet(pos, np.zeros_like(pos), res.rho.copy(), res.mass.copy(), res.kind.astype(np.int32), body,
+                       base.nbodies, ghost, smoothing(level, ref), level)
+
+
+def state_in_id_order(sim):
+    """The fields adapt() needs, in id order, from a simulation."""
+    arr = sim.arrays()
+    o = np.argsort(arr["id"])
+    pos = np.column_stack([np.asarray(arr[k])[o] for k in ("x", "y", "z")])
+    vel = np.column_stack([np.asarray(arr[k])[o] for k in ("vx", "vy", "vz")])
+    return pos, vel, np.asarray(arr["rho"])[o], np.asarray(arr["mass"])[o], np.asarray(arr["kind"])[o], \
+        np.asarray(arr["level"])[o]
+
+
+def rebuild(sim, base, ref: Refinement, new_sim, axisymmetric=False):
+    """One adapt() pass on a running simulation. Returns (the simulation to go on with, the
+    pass): `sim` itself when nothing changed, else new_sim(ParticleSet) (a simulation with its
+    bodies' motion set) restored to sim's state, time and step count."""
+    res = adapt(*state_in_id_order(sim), ref, axisymmetric)
+    if res.created == 0 and res.removed == 0:
+        return sim, res
+    nsim = new_sim(particle_set(base, res, ref))
+    nsim.restore(res.pos[:, 0], res.pos[:, 1], res.pos[:, 2], res.vel[:, 0], res.vel[:, 1], res.vel[:, 2], res.rho,
+                 sim.time, sim.steps)
+    return nsim, res

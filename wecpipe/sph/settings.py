@@ -62,6 +62,9 @@ class SolverSettings:
     # two resolution levels (refine.py, cpp/sph/levels.hpp): the refinement box (lo, hi), where
     # the fine particles (ParticleSet.level 1) are active; () for one level
     refine_box: tuple = ()
+    # the passive particles' velocity: "shepard" (stable, damps a wave crossing the box edges)
+    # or "mls" (first order; made such a wave grow: docs/refinement.md)
+    refine_velocity: str = "shepard"
 
     @property
     def h(self):
@@ -121,6 +124,9 @@ def make_simulation(settings: SolverSettings, particles: ParticleSet):
         p.sym_x_on, p.sym_x = True, float(sx)
     if sy is not None:
         p.sym_y_on, p.sym_y = True, float(sy)
+    if settings.refine_velocity not in ("shepard", "mls"):
+        raise ValueError(f"refine_velocity = {settings.refine_velocity!r}: must be \"shepard\" or \"mls\"")
+    p.refine_mls_velocity = settings.refine_velocity == "mls"
     ps = particles
     sim = _core.Simulation(p, ps.pos[:, 0], ps.pos[:, 1], ps.pos[:, 2], ps.vel[:, 0], ps.vel[:, 1], ps.vel[:, 2],
                            ps.rho, ps.mass, ps.kind, ps.body, ps.nbodies)
