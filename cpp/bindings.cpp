@@ -104,6 +104,7 @@ PYBIND11_MODULE(_core, m) {
         .def_readwrite("axi_momentum", &Params::axi_momentum)
         .def_readwrite("wall_force", &Params::wall_force)
         .def_readwrite("refine_mls_velocity", &Params::refine_mls_velocity)
+        .def_readwrite("refine_shift", &Params::refine_shift)
         .def("set_domain", [](Params& p, std::array<double, 3> lo, std::array<double, 3> hi, std::array<bool, 3> per) {
             for (int d = 0; d < 3; ++d) { p.lo[d] = lo[d]; p.hi[d] = hi[d]; p.periodic[d] = per[d]; }
         });

@@ -90,6 +90,7 @@ public:
 class Levels : public MdbcBoundary {
 protected:
     std::vector<int> passive_;   // per particle in the current order: 1 passive, 0 active
+    std::vector<double> shift_;  // the passive particles' shifting displacements of this step
 
     bool two_levels() const { return p.refine_on && level.size() == size() && !level.empty(); }
 
@@ -120,17 +121,33 @@ protected:
         const std::int64_t n = static_cast<std::int64_t>(size());
         const Kernel k0(p.h, p.dim);
         std::vector<double> out(4 * static_cast<std::size_t>(n));
+        shift_.assign(3 * static_cast<std::size_t>(n), 0.0);
 #pragma omp parallel for schedule(dynamic, 64)
         for (std::int64_t a = 0; a < n; ++a) {
             if (!passive_[a]) continue;
             MlsFit fit;
             fit.shep_vel = !p.refine_mls_velocity;
+            // shifting (Lind et al. 2012) of the passive particle within its own level: the
+            // gradient of its level's kernel sum, so passive and active particles of one level
+            // stay evenly spaced where their velocities differ (off near a free surface)
+            const Kernel ka(hs.empty() ? p.h : hs[a], p.dim);
+            double cs = ka.w(0.0) * pm_[a] / rho[a], gx_ = 0, gy_ = 0, gz_ = 0;
             for_point_pairs(x[a], y[a], z[a], a, true,
                             [&](std::int64_t b, double dx, double dy, double dz, double r2, double sx, double sy) {
-                if (level[b] == level[a] || passive_[b]) return;
-                const double r = std::sqrt(r2), f[4] = {rho[b], sx * vx[b], sy * vy[b], vz[b]};
+                const double r = std::sqrt(r2);
+                if (level[b] == level[a]) {
+                    const double vb = pm_[b] / rho[b], fk = ka.f(r);
+                    cs += vb * ka.w(r); gx_ += vb * fk * dx; gy_ += vb * fk * dy; gz_ += vb * fk * dz;
+                    return;
+                }
+                if (passive_[b]) return;
+                const double f[4] = {rho[b], sx * vx[b], sy * vy[b], vz[b]};
                 fit.add(pm_[b] / rho[b], k0.w(r), k0.f(r), dx, dy, dz, f);
             });
+            if (p.refine_shift > 0.0 && cs > 0.9) {
+                const double hh = hs.empty() ? p.h : hs[a], c = p.refine_shift * hh * hh;
+                shift_[3 * a] = -c * gx_; shift_[3 * a + 1] = p.dim == 3 ? -c * gy_ : 0.0; shift_[3 * a + 2] = -c * gz_;
+            }
             double v[4];
             if (fit.solve(p.dim, v)) {
                 for (int c = 0; c < 4; ++c) out[4 * a + c] = v[c];
@@ -142,6 +159,7 @@ protected:
         for (std::int64_t a = 0; a < n; ++a) {
             if (!passive_[a]) continue;
             rho[a] = out[4 * a]; vx[a] = out[4 * a + 1]; vy[a] = out[4 * a + 2]; vz[a] = out[4 * a + 3];
+            x[a] += shift_[3 * a]; y[a] += shift_[3 * a + 1]; z[a] += shift_[3 * a + 2];
         }
     }
 };

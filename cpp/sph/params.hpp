@@ -64,6 +64,7 @@ struct Params {
     // active inside the box [refine_lo, refine_hi] (y ignored in 2D), coarse ones outside it
     bool refine_on = false;
     double refine_lo[3] = {0, 0, 0}, refine_hi[3] = {0, 0, 0};
+    double refine_shift = 0.0;   // passive particles' shifting coefficient per step (levels.hpp; 0: none)
     bool refine_mls_velocity = false;   // passive velocities to first order (else Shepard; levels.hpp)
 };
 

@@ -108,6 +108,7 @@ public:
         for (int d = 0; d < 3; ++d) { p.refine_lo[d] = lo[d]; p.refine_hi[d] = hi[d]; }
         p.refine_on = true;
         sort();
+        interpolate_passive();
     }
     std::vector<int> passive() { update_passive(); return passive_; }
 
@@ -123,7 +124,7 @@ public:
         const bool reuse0 = lists_reusable();
         if (reuse0) ++list_reuses;
         else { choose_skin(); sort(); }
-        interpolate_passive();
+        update_passive();
         if (mdbc) boundary_pass(reuse0);
         const bool floating = any_floating(bodies);   // their predictor needs the force at t^n
         interact(floating, reuse0);
@@ -149,6 +150,12 @@ public:
         wrap_periodic(*this, p);
         refresh_pair_mass();
         stale_margin_ = grid_margin();
+        if (two_levels()) {
+            // the passive particles' state for the next step, from this one's end (levels.hpp);
+            // their shifting moves them, which the lists' drift check must see
+            interpolate_passive();
+            stale_margin_ = grid_margin();
+        }
         ++steps;
         check_state(*this, p, steps, time);
         return dt;

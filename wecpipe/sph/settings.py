@@ -65,6 +65,10 @@ class SolverSettings:
     # the passive particles' velocity: "shepard" (stable, damps a wave crossing the box edges)
     # or "mls" (first order; made such a wave grow: docs/refinement.md)
     refine_velocity: str = "shepard"
+    # shifting of the passive particles within their level, per step, in h^2 (0: none). 0.01 let
+    # the axisymmetric forced heave of docs/refinement.md run (without it a void opened under
+    # the box), but moved the tank at rest and spoilt the standing wave: experimental
+    refine_shift: float = 0.0
 
     @property
     def h(self):
@@ -127,6 +131,7 @@ def make_simulation(settings: SolverSettings, particles: ParticleSet):
     if settings.refine_velocity not in ("shepard", "mls"):
         raise ValueError(f"refine_velocity = {settings.refine_velocity!r}: must be \"shepard\" or \"mls\"")
     p.refine_mls_velocity = settings.refine_velocity == "mls"
+    p.refine_shift = float(settings.refine_shift)
     ps = particles
     sim = _core.Simulation(p, ps.pos[:, 0], ps.pos[:, 1], ps.pos[:, 2], ps.vel[:, 0], ps.vel[:, 1], ps.vel[:, 2],
                            ps.rho, ps.mass, ps.kind, ps.body, ps.nbodies)
