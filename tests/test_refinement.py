@@ -105,15 +105,15 @@ def _two_level_tank(width, depth, dp, box_lo, box_hi):
 
 def test_hydrostatic_tank_with_a_refined_box_stays_at_rest():
     # A box of fine particles in the middle of a tank at rest (level edges across and along the
-    # depth). After 1 s (about 9 sloshing periods of the start-up transient): the pressure of the
-    # active particles near each point of a line through the box, corrected to the point's
-    # depth, is rho g d within 2 % (the bound; the uniform coarse tank is itself 0.5 to
-    # 1.1 % high at this spacing, varying with depth), at each depth the points across the level
-    # edges agree within 0.5 % (measured 0.25 %; the uniform tank's own spread along a row is
-    # 0.2 %), and no active particle moved by more than its own spacing (measured: fine
-    # 0.006 dp_f, coarse 0.03 dp).
-    width, depth, dp = 0.6, 0.3, 0.02
-    lo, hi = (0.2, 0.0, 0.08), (0.4, 0.0, 0.22)
+    # depth). After 1 s (about 10 sloshing periods of the start-up transient): the pressure of
+    # the active particles near each point of lines through the box and its edges, corrected to
+    # the point's depth, is rho g (d - z) within 2 % (the bound; measured 0.8 to 1.1 %
+    # high, as the uniform coarse tank is at this spacing; rows nearer the surface than 2.5 dp,
+    # where rho g (d - z) is small, are left out), at each depth the points across the level
+    # edges agree within 0.5 % (measured 0.2 %), and no active particle moved by its own spacing
+    # (measured: fine 0.005 dp_f, coarse 0.03 dp).
+    width, depth, dp = 0.5, 0.25, 0.025
+    lo, hi = (0.15, 0.0, 0.075), (0.35, 0.0, 0.175)
     sim, ps, level = _two_level_tank(width, depth, dp, lo, hi)
     sph.run(sim, 1.0)
     a = sim.arrays()
@@ -124,9 +124,9 @@ def test_hydrostatic_tank_with_a_refined_box_stays_at_rest():
     spacing = np.where(level == 1, dp / 2, dp)
     assert np.all(disp[active] < spacing[active])
     p = sim.eos_b * ((rho / 1000.0) ** 7 - 1.0) + 1000 * 9.81 * z
-    ratios = np.zeros((7, 7))
-    for i, zq in enumerate((0.05, 0.075, 0.085, 0.15, 0.215, 0.225, 0.25)):
-        for j, xq in enumerate((0.1, 0.19, 0.21, 0.3, 0.39, 0.41, 0.5)):
+    ratios = np.zeros((6, 7))
+    for i, zq in enumerate((0.04, 0.065, 0.085, 0.125, 0.165, 0.185)):
+        for j, xq in enumerate((0.07, 0.14, 0.16, 0.25, 0.34, 0.36, 0.43)):
             near = active & (np.hypot(x - xq, z - zq) < 1.5 * dp)
             ratios[i, j] = (p[near].mean() - 1000 * 9.81 * zq) / (1000 * 9.81 * (depth - zq))
     assert np.all(np.abs(ratios - 1.0) < 0.02), ratios
