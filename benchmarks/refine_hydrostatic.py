@@ -53,14 +53,8 @@ def build(scheme, band=0.0):
         return st, ps, np.full(ps.n, DP)
     if scheme == "two_level":
         st = _settings(refine_box=(LO, HI))
-        fine = refine.fine_points(coarse, ref)
-        ps = sph.assemble([(np.concatenate([coarse, fine]), 0, -1), (wa, 1, -1)], DP, 2, 1000.0, 9.81, st.eos_b,
-                          DEPTH)
-        level = np.concatenate([np.zeros(len(coarse), np.int32), np.ones(len(fine), np.int32),
-                                np.zeros(len(wa), np.int32)])
-        ps.mass[level == 1] = 1000.0 * ref.dp_fine ** 2
-        ps.h, ps.level = refine.smoothing(level, ref), level
-        return st, ps, np.where(level == 1, ref.dp_fine, DP)
+        ps = refine.two_level_set(coarse, [(wa, 1, -1)], ref, 1000.0, 9.81, st.eos_b, DEPTH)
+        return st, ps, np.where(ps.level == 1, ref.dp_fine, DP)
     # mean_h: the box's coarse points replaced by their children, every pair at h_ab
     st = _settings(half_pairs=False)
     inside = ref.inside(coarse)

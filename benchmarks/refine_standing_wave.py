@@ -40,15 +40,12 @@ def _tank(dp, levels, velocity="shepard"):
                             refine_box=box if levels else (), refine_velocity=velocity)
     coarse = sph.lattice((0, 0, 0), (L, 0, DEPTH), dp, 2)
     ref = refine.Refinement(box[0], box[1], dp, 2)
-    fine = refine.fine_points(coarse, ref) if levels else np.zeros((0, 3))
     wa = sph.box_walls((0, 0, 0), (L, 0, 1.6 * DEPTH), dp, 2, sph.wall_layers(dp, 2))
-    fluid = np.concatenate([coarse, fine])
-    ps = sph.assemble([(fluid, 0, -1), (wa, 1, -1)], dp, 2, 1000.0, 9.81, st.eos_b, DEPTH)
-    level = np.concatenate([np.zeros(len(coarse), np.int32), np.ones(len(fine), np.int32),
-                            np.zeros(len(wa), np.int32)])
     if levels:
-        ps.mass[level == 1] = 1000.0 * ref.dp_fine ** 2
-        ps.h, ps.level = refine.smoothing(level, ref), level
+        ps = refine.two_level_set(coarse, [(wa, 1, -1)], ref, 1000.0, 9.81, st.eos_b, DEPTH)
+    else:
+        ps = sph.assemble([(coarse, 0, -1), (wa, 1, -1)], dp, 2, 1000.0, 9.81, st.eos_b, DEPTH)
+    level = ps.level if levels else np.zeros(ps.n, np.int32)
     x, z = ps.pos[:, 0], ps.pos[:, 2]
     amp = A * 9.81 * k / w / math.cosh(k * DEPTH)
     fl = ps.kind == 0

@@ -93,14 +93,9 @@ def _two_level_tank(width, depth, dp, box_lo, box_hi):
                             hi=(width, 0, 1.5 * depth), refine_box=(box_lo, box_hi))
     ref = refine.Refinement(box_lo, box_hi, dp, 2)
     coarse = sph.lattice((0, 0, 0), (width, 0, depth), dp, 2)
-    fine = refine.fine_points(coarse, ref)
     wa = sph.box_walls((0, 0, 0), (width, 0, 1.5 * depth), dp, 2, sph.wall_layers(dp, 2))
-    ps = sph.assemble([(np.concatenate([coarse, fine]), 0, -1), (wa, 1, -1)], dp, 2, 1000.0, 9.81, st.eos_b, depth)
-    level = np.concatenate([np.zeros(len(coarse), np.int32), np.ones(len(fine), np.int32),
-                            np.zeros(len(wa), np.int32)])
-    ps.mass[level == 1] = 1000.0 * ref.dp_fine ** 2
-    ps.h, ps.level = refine.smoothing(level, ref), level
-    return sph.make_simulation(st, ps), ps, level
+    ps = refine.two_level_set(coarse, [(wa, 1, -1)], ref, 1000.0, 9.81, st.eos_b, depth)
+    return sph.make_simulation(st, ps), ps, ps.level
 
 
 def test_hydrostatic_tank_with_a_refined_box_stays_at_rest():

@@ -89,7 +89,7 @@ protected:
         const bool diffuse = p.diffusion != static_cast<int>(Diffusion::NONE) && p.delta > 0;
         k.dif = diffuse ? 2.0 * p.delta * p.h * p.c0 : 0.0;
         k.hyd = fourtakas ? p.rho0 * p.gravity / b_eos_ : 0.0;
-        k.hs = hs.size() == size() && !hs.empty() ? hs.data() : nullptr;
+        k.hs = smoothing_lengths();
         k.same_level = k.hs && two_levels();
         k.c_dim = kernel_c_dim(p.dim); k.d3 = p.dim == 3 ? 1.0 : 0.0;
         k.dif_c = diffuse ? 2.0 * p.delta * p.c0 : 0.0;
@@ -195,7 +195,7 @@ protected:
                     if (store) lists_.put(tid, a, fl, bl);
                     fe = fl.e.data(); nfl = fl.n; be = bl.e.data(); nbl = bl.n;
                 }
-                if (fluid_a && !passive_.empty() && passive_[a]) {
+                if (fluid_a && is_passive(a)) {
                     // a passive particle (levels.hpp) takes its state from interpolate_passive
                     rates_.ax[a] = rates_.ay[a] = rates_.az[a] = rates_.drho[a] = rates_.visc[a] = 0.0;
                     continue;

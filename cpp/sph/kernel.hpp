@@ -42,10 +42,6 @@ struct Kernel {
     }
 };
 
-}  // namespace wec::sph
-
-namespace wec::sph {
-
 // Variable resolution (SPEC section 9): a pair of particles with smoothing lengths h_a, h_b
 // interacts through the kernel at the mean h_ab = (h_a + h_b) / 2, symmetric in a and b, so
 // every pair force stays antisymmetric and momentum is kept (Vacondio et al. 2013, CMAME 256).

@@ -7,8 +7,8 @@
 // Fine particles are active inside the box and coarse ones outside it; the others are
 // passive: their density (to first order: moving least squares on the other level's active
 // particles, exact for linear fields, so hydrostatic pressure crosses the box edge
-// undisturbed) and velocity are interpolated before each stage, and they move with it. The
-// body lies inside the box: its force is the exact reaction of the fine fluid.
+// undisturbed) and velocity are interpolated once per step, at its end, and they move with it.
+// The body lies inside the box: its force is the exact reaction of the fine fluid.
 #pragma once
 
 #include <omp.h>
@@ -55,41 +55,11 @@ struct MlsFit {
         return true;
     }
 
-private:
-    // solve4 (mdbc.hpp) for nf right-hand sides at once: one elimination
-    static bool solve4_many(double mm[4][4], double rr[4][4], int nf, double sol[4][4]) {
-        double a[4][8];
-        for (int i = 0; i < 4; ++i) {
-            double s = 0;
-            for (int j = 0; j < 4; ++j) { a[i][j] = mm[i][j]; s = std::max(s, std::fabs(mm[i][j])); }
-            if (s == 0) return false;
-            for (int k = 0; k < nf; ++k) a[i][4 + k] = rr[k][i];
-            for (int j = 0; j < 4 + nf; ++j) a[i][j] /= s;
-        }
-        for (int c = 0; c < 4; ++c) {
-            int piv = c;
-            for (int r = c + 1; r < 4; ++r) if (std::fabs(a[r][c]) > std::fabs(a[piv][c])) piv = r;
-            if (std::fabs(a[piv][c]) < 1e-3) return false;   // ill-conditioned: Shepard instead
-            if (piv != c) for (int j = 0; j < 4 + nf; ++j) std::swap(a[c][j], a[piv][j]);
-            for (int r = c + 1; r < 4; ++r) {
-                const double f = a[r][c] / a[c][c];
-                for (int j = c; j < 4 + nf; ++j) a[r][j] -= f * a[c][j];
-            }
-        }
-        for (int k = 0; k < nf; ++k)
-            for (int c = 3; c >= 0; --c) {
-                double v = a[c][4 + k];
-                for (int j = c + 1; j < 4; ++j) v -= a[c][j] * sol[k][j];
-                sol[k][c] = v / a[c][c];
-            }
-        return true;
-    }
-public:
 };
 
 class Levels : public MdbcBoundary {
 protected:
-    std::vector<int> passive_;   // per particle in the current order: 1 passive, 0 active
+    std::vector<int> passive_;   // per particle in the current order: 1 passive, 0 active (empty: one level)
     std::vector<double> shift_;  // the passive particles' shifting displacements of this step
 
     bool two_levels() const { return p.refine_on && level.size() == size() && !level.empty(); }
@@ -103,11 +73,14 @@ protected:
         return true;
     }
 
-    // Which fluid particles are passive now: fine outside the box, coarse inside it.
+    bool is_passive(std::int64_t a) const { return !passive_.empty() && passive_[a]; }
+
+    // Which fluid particles are passive now: fine outside the box, coarse inside it (with one
+    // level none, and nothing is filled in: uniform runs pay no pass).
     void update_passive() {
+        if (!two_levels()) { passive_.clear(); return; }
         const std::int64_t n = static_cast<std::int64_t>(size());
         passive_.assign(n, 0);
-        if (!two_levels()) return;
 #pragma omp parallel for schedule(static)
         for (std::int64_t a = 0; a < n; ++a)
             if (kind[a] == FLUID) passive_[a] = (level[a] == 1) != in_refine_box(a) ? 1 : 0;
@@ -130,12 +103,14 @@ protected:
             // shifting (Lind et al. 2012) of the passive particle within its own level: the
             // gradient of its level's kernel sum, so passive and active particles of one level
             // stay evenly spaced where their velocities differ (off near a free surface)
+            const bool shift = p.refine_shift > 0.0;
             const Kernel ka(hs.empty() ? p.h : hs[a], p.dim);
             double cs = ka.w(0.0) * pm_[a] / rho[a], gx_ = 0, gy_ = 0, gz_ = 0;
             for_point_pairs(x[a], y[a], z[a], a, true,
                             [&](std::int64_t b, double dx, double dy, double dz, double r2, double sx, double sy) {
                 const double r = std::sqrt(r2);
                 if (level[b] == level[a]) {
+                    if (!shift) return;
                     const double vb = pm_[b] / rho[b], fk = ka.f(r);
                     cs += vb * ka.w(r); gx_ += vb * fk * dx; gy_ += vb * fk * dy; gz_ += vb * fk * dz;
                     return;
@@ -144,7 +119,7 @@ protected:
                 const double f[4] = {rho[b], sx * vx[b], sy * vy[b], vz[b]};
                 fit.add(pm_[b] / rho[b], k0.w(r), k0.f(r), dx, dy, dz, f);
             });
-            if (p.refine_shift > 0.0 && cs > 0.9) {
+            if (shift && cs > 0.9) {
                 const double hh = hs.empty() ? p.h : hs[a], c = p.refine_shift * hh * hh;
                 shift_[3 * a] = -c * gx_; shift_[3 * a + 1] = p.dim == 3 ? -c * gy_ : 0.0; shift_[3 * a + 2] = -c * gz_;
             }

@@ -20,32 +20,43 @@
 
 namespace wec::sph {
 
-// Gaussian elimination with partial pivoting on a 4x4 system, rows scaled to unit max norm
-// so the pivot test is dimensionless; false when (nearly) singular.
-inline bool solve4(double m[4][4], double* rhs, double* out) {
-    double a[4][5];
-    for (int i = 0; i < 4; ++i) { for (int j = 0; j < 4; ++j) a[i][j] = m[i][j]; a[i][4] = rhs[i]; }
+// Gaussian elimination with partial pivoting on a 4x4 system m, for nf right-hand sides
+// rr[k] (k < nf <= 4) at once, rows scaled to unit max norm so the pivot test is
+// dimensionless; sol[k] the solutions; false when (nearly) singular.
+inline bool solve4_many(double mm[4][4], double rr[4][4], int nf, double sol[4][4]) {
+    double a[4][8];
     for (int i = 0; i < 4; ++i) {
         double s = 0;
-        for (int j = 0; j < 4; ++j) s = std::max(s, std::fabs(a[i][j]));
+        for (int j = 0; j < 4; ++j) { a[i][j] = mm[i][j]; s = std::max(s, std::fabs(mm[i][j])); }
         if (s == 0) return false;
-        for (int j = 0; j < 5; ++j) a[i][j] /= s;
+        for (int k = 0; k < nf; ++k) a[i][4 + k] = rr[k][i];
+        for (int j = 0; j < 4 + nf; ++j) a[i][j] /= s;
     }
     for (int c = 0; c < 4; ++c) {
         int piv = c;
         for (int r = c + 1; r < 4; ++r) if (std::fabs(a[r][c]) > std::fabs(a[piv][c])) piv = r;
         if (std::fabs(a[piv][c]) < 1e-3) return false;   // ill-conditioned: Shepard instead
-        if (piv != c) for (int j = 0; j < 5; ++j) std::swap(a[c][j], a[piv][j]);
+        if (piv != c) for (int j = 0; j < 4 + nf; ++j) std::swap(a[c][j], a[piv][j]);
         for (int r = c + 1; r < 4; ++r) {
-            double f = a[r][c] / a[c][c];
-            for (int j = c; j < 5; ++j) a[r][j] -= f * a[c][j];
+            const double f = a[r][c] / a[c][c];
+            for (int j = c; j < 4 + nf; ++j) a[r][j] -= f * a[c][j];
         }
     }
-    for (int c = 3; c >= 0; --c) {
-        double v = a[c][4];
-        for (int j = c + 1; j < 4; ++j) v -= a[c][j] * out[j];
-        out[c] = v / a[c][c];
-    }
+    for (int k = 0; k < nf; ++k)
+        for (int c = 3; c >= 0; --c) {
+            double v = a[c][4 + k];
+            for (int j = c + 1; j < 4; ++j) v -= a[c][j] * sol[k][j];
+            sol[k][c] = v / a[c][c];
+        }
+    return true;
+}
+
+// The same for one right-hand side.
+inline bool solve4(double m[4][4], double* rhs, double* out) {
+    double rr[4][4], sol[4][4];
+    for (int i = 0; i < 4; ++i) rr[0][i] = rhs[i];
+    if (!solve4_many(m, rr, 1, sol)) return false;
+    for (int i = 0; i < 4; ++i) out[i] = sol[0][i];
     return true;
 }
 
@@ -109,7 +120,7 @@ protected:
         const double margin = stale_margin_;   // the grid may be a stage old
         const double cut = 2.0 * p.h + list_skin();
         const int nthreads = omp_get_max_threads();
-        const double* hsp = hs.size() == size() && !hs.empty() ? hs.data() : nullptr;
+        const double* hsp = smoothing_lengths();
         if (static_cast<int>(fluid_pairs_.size()) < nthreads) { fluid_pairs_.resize(nthreads); bound_pairs_.resize(nthreads); }
         if (reuse && !ghost_lists_.valid) throw std::logic_error("boundary_pass: no stored ghost lists to reuse");
         const bool store = !reuse && p.reuse_lists;

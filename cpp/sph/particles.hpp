@@ -25,6 +25,8 @@ struct Particles {
     std::vector<int> level;
 
     std::size_t size() const { return x.size(); }
+    // the per-particle smoothing lengths, or nullptr when uniform (Params::h for all)
+    const double* smoothing_lengths() const { return !hs.empty() && hs.size() == size() ? hs.data() : nullptr; }
 
     // Apply the permutation `order` (new index -> old) to every array and to `extra`
     // (arrays of the same length; others are skipped); tmp is scratch.

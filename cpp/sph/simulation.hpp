@@ -110,7 +110,10 @@ public:
         sort();
         interpolate_passive();
     }
-    std::vector<int> passive() { update_passive(); return passive_; }
+    std::vector<int> passive() {
+        update_passive();
+        return passive_.empty() ? std::vector<int>(size(), 0) : passive_;
+    }
 
     // each particle's smoothing length in the current order (Params::h for all when uniform)
     std::vector<double> smoothing() const { return hs.empty() ? std::vector<double>(size(), p.h) : hs; }
@@ -186,7 +189,7 @@ public:
             double num = 0, den = 0;
             for_point_neighbours(px[g], py[g], pz[g], -1, true,
                                  [&](std::int64_t b, double, double, double, double r2, double, double, double) {
-                if (passive_[b]) return;
+                if (is_passive(b)) return;
                 double w = kernel_w_of(b, r2) * pm_[b] / rho[b];
                 num += w * pressure(rho[b], p.rho0, b_eos_);
                 den += w;
@@ -213,7 +216,7 @@ public:
                 double sum = 0.0;
                 for_point_neighbours(gx_[g], gy_[g], zq, -1, true,
                                      [&](std::int64_t b, double, double, double, double r2, double, double, double) {
-                    if (passive_[b]) return;
+                    if (is_passive(b)) return;
                     sum += kernel_w_of(b, r2) * pm_[b] / rho[b];
                 });
                 if (sum >= 0.5) { wet = true; out[g] = zq; prev = sum; }

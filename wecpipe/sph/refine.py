@@ -97,6 +97,26 @@ def fine_points(coarse_points, ref: Refinement, axisymmetric=False):
     return c_pos[ref.inside(c_pos, ref.band)]
 
 
+def two_level_set(coarse, boundary, ref: Refinement, rho0, gravity, b, surface, axisymmetric=False):
+    """The ParticleSet of a two-level start: the coarse fluid lattice `coarse`, the fine level's
+    points (fine_points) and the boundary groups (points, kind, body[, ghosts]) of
+    particles.assemble, all but the fine fluid on level 0; hydrostatic densities from `surface`,
+    fine masses those of the fine lattice, each particle's smoothing length from its level."""
+    from .particles import assemble
+    fine = fine_points(coarse, ref, axisymmetric)
+    ps = assemble([(np.concatenate([coarse, fine]), FLUID, -1)] + list(boundary), ref.dp, ref.dim, rho0, gravity,
+                  b, surface, axisymmetric=axisymmetric)
+    level = np.zeros(ps.n, np.int32)
+    level[len(coarse):len(coarse) + len(fine)] = FINE
+    fine_rows = level == FINE
+    if axisymmetric:
+        ps.mass[fine_rows] = rho0 * 2.0 * np.pi * ps.pos[fine_rows, 0] * ref.dp_fine ** 2
+    else:
+        ps.mass[fine_rows] = rho0 * ref.dp_fine ** ref.dim
+    ps.h, ps.level = smoothing(level, ref), level
+    return ps
+
+
 @dataclass
 class LevelsPass:
     """The particle arrays after one pass (boundary particles first, in input order), with the
