@@ -1,59 +1,36 @@
 """Axisymmetric forced heave with a refined box round the body, against the uniform runs.
 
 cylinder2 (cases/cylinder2_axi.toml: a = 0.1 m, T = 1.2 s, 3 periods, A33 and B33 over the
-last 2) three ways: uniform at D/dp = N, uniform at 2N, and two levels (wecpipe.sph.refine):
-the coarse set-up's fluid and walls at N, the fine set-up's body and its fluid in the box
-r < R + D, -draft - D < z (up to above the surface) and its guard band at 2N. B33 here is the
-whole damping of the run ([FH-3]: radiation and drag together).
+last 2) three ways: uniform at D/dp = N, uniform at 2N, and two levels (`forced-heave
+--refine`, wecpipe.forced_heave.refined): the coarse set-up's fluid and walls at N, the fine
+set-up's body and its fluid in the box r < R + D, -draft - D < z (up to above the surface) and
+its guard band at 2N. B33 here is the whole damping of the run ([FH-3]: radiation and drag
+together).
 
   python benchmarks/refine_forced_heave.py [--d-over-dp 12] [--json out.json]
 """
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import json
 import sys
 import time
 from pathlib import Path
 
-import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
-from wecpipe import forced_heave as forced, sph  # noqa: E402
-from wecpipe.cases import load_case  # noqa: E402
-from wecpipe.sph import refine  # noqa: E402
-
-
-SHIFT = 0.01
+from wecpipe import forced_heave as forced  # noqa: E402
+from wecpipe.cases import Refinement, load_case  # noqa: E402
+from wecpipe.forced_heave import refined  # noqa: E402
 
 
 def two_level_setup(case, n):
-    """The forced-heave set-up with the fine level (D/dp = 2n) in a box round the body."""
-    fc = forced.setup(case, d_over_dp=n, dim="axi")
-    ff = forced.setup(case, d_over_dp=2 * n, dim="axi")
-    b = case.body
-    lo = (0.0, 0.0, -b.draft - b.diameter)
-    hi = (b.radius + b.diameter, 0.0, fc.amplitude + 2 * fc.dp)
-    ref = refine.Refinement(lo, hi, fc.dp, 2, coefh=fc.settings.coefh)
-    pc, pf = fc.particles, ff.particles
-    keep_c = pc.kind != sph.MOVING                                  # coarse fluid and walls
-    fine_fluid = (pf.kind == sph.FLUID) & ref.inside(pf.pos, ref.band)
-    body = pf.kind == sph.MOVING
-    parts = [(pc, keep_c, 0), (pf, fine_fluid, 1), (pf, body, 1)]
-    cat = {k: np.concatenate([getattr(p, k)[m] for p, m, _ in parts]) for k in ("pos", "vel", "rho", "mass",
-                                                                                "kind", "body", "ghost")}
-    level = np.concatenate([np.full(int(m.sum()), lv, np.int32) for _p, m, lv in parts])
-    ps = sph.ParticleSet(cat["pos"], cat["vel"], cat["rho"], cat["mass"], cat["kind"], cat["body"], 1, cat["ghost"],
-                         refine.smoothing(level, ref), level)
-    # the passive particles shifted within their level (without it a void opens under the box
-    # near the axis and stops the run at t = 2.7 s)
-    st = dataclasses.replace(fc.settings, refine_box=(lo, hi), refine_shift=SHIFT)
-    fs = dataclasses.replace(ff, particles=ps, settings=st, half_width=fc.half_width,
-                             damping_length=fc.damping_length)
-    return fs, {"coarse": int(np.sum((level == 0) & (ps.kind == sph.FLUID))),
-                "fine": int(np.sum((level == 1) & (ps.kind == sph.FLUID))), "total": int(ps.n)}
+    """The forced-heave set-up with the fine level (D/dp = 2n) in a box one diameter round the
+    body (wecpipe.forced_heave.refined, as `forced-heave --refine`), and its particle counts."""
+    fs = refined.setup(case, Refinement(), d_over_dp=2 * n, dim="axi")
+    p = fs.refinement["particles"]
+    return fs, {"coarse": p["coarse_fluid"], "fine": p["fine_fluid"], "total": int(fs.particles.n)}
 
 
 def measure(case, fs, label, counts=None):

@@ -4,7 +4,8 @@ from pathlib import Path
 
 import pytest
 
-from wecpipe.cases import CaseError, load_case, parse_case, parse_range
+from wecpipe.casefields import parse_range
+from wecpipe.cases import CaseError, load_case, parse_case
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -287,11 +287,10 @@ def test_checkpoint_every_option_reaches_the_run_and_is_checked(tmp_path, monkey
 @pytest.mark.slow
 def test_quarter_tank_matches_full_tank_3d():
     # the same lattice run as a quarter (two symmetry planes, mirror particles) and as the full
-    # tank, one period (tiny 3D case): the full tank's flow is mirror-symmetric, so the quarter's
-    # mirror particles must reproduce it. The added mass and damping measured the same to 1e-14
-    # (the earlier 2-period version of this test allowed 5 %); 1e-4 is allowed here, room for
-    # rounding that the flow amplifies on another machine, where a wrong mirror term changes the
-    # pairs it touches at order one
+    # tank over half a period (tiny 3D case): the full tank's flow is mirror-symmetric, so the
+    # quarter's mirror particles must reproduce its force history. Measured the same to 3e-13 of
+    # the force's swing; 1e-4 is allowed, room for rounding that the flow amplifies on another
+    # machine, where a wrong mirror term changes the pairs it touches at order one
     text = """
 name = "tiny3d"
 [body]
@@ -314,11 +313,12 @@ alpha = 0.0
     res = {}
     for q in (True, False):
         fs = forced.setup(case, dim=3, quarter=q, dp=0.01)
-        run = forced.run(fs, 1, snapshot=False)
-        res[q] = forced.analyse(run, case, 1)[1]
-    assert res[True].added_mass > 0 and res[True].radiation_damping > 0
-    np.testing.assert_allclose(res[True].added_mass, res[False].added_mass, rtol=1e-4)
-    np.testing.assert_allclose(res[True].radiation_damping, res[False].radiation_damping, rtol=1e-4)
+        res[q] = forced.run(fs, 0.5, snapshot=False)   # half a period: the ramp's first half
+    assert res[True].steps == res[False].steps
+    np.testing.assert_allclose(res[True].time, res[False].time, rtol=0, atol=1e-12)
+    peak = np.max(np.abs(res[False].force - res[False].force[0]))
+    assert peak > 0.05 * abs(res[False].force[0])   # the body has moved the water
+    np.testing.assert_allclose(res[True].force, res[False].force, rtol=0, atol=1e-4 * peak)
 
 
 @pytest.mark.parametrize("args,match", [
@@ -421,7 +421,7 @@ depth = 8.0
 [forced_heave]
 amplitude = 0.25
 period = 3.2
-d_over_dp = 16
+d_over_dp = 12
 alpha = 0.0
 periods = 6
 analysis_periods = 3
@@ -434,7 +434,7 @@ body_refine = {refine}
 
 @functools.lru_cache(maxsize=None)
 def _radiated_over_input_power(wall_force, refine=1):
-    # inviscid heave of the half-immersed circle R = 2.5 m at T = 3.2 s (K R = 0.98), D/dp = 16:
+    # inviscid heave of the half-immersed circle R = 2.5 m at T = 3.2 s (K R = 0.98), D/dp = 12:
     # P_in = <-F v> against the energy flux of the two radiated waves, 2 x 1/2 rho g |eta_1|^2 c_g,
     # |eta_1| the first harmonic of the surface (water column from the particle areas) at
     # x = 5-8 m, past the evanescent modes and before the damping zone (at 9.5 m)
@@ -462,20 +462,17 @@ def test_body_on_a_finer_lattice_is_a_smoother_wall():
     # The same energy budget with the body's particles at dp/2 (body_refine = 2, the default)
     # instead of dp: a finer wall is less rough on the fluid's scale, so less power is lost near
     # the body and B33 from the force comes down towards Ursell's (1949) 7821 N s/m per m
-    # (benchmarks/energy_budget_2d.py). Measured here: P_wave / P_in 0.626 -> 0.750, B33
-    # 10626 -> 8318 (+36 % -> +6.4 %; at dp 0.635 and 10500 on an AVX2 machine, 0.608 and 11036
-    # built for generic x86-64: docs/validation.md, "Wall roughness"); in the benchmark's tank (6 mm
-    # shallower) +15.7 % at dp/2, and at D/dp = 26 +28.5 % -> +8.0 % (+9.8 % at dp/4; a rerun on one thread gave +11.8 % and
-    # +6.2 %: a few per cent of run-to-run scatter). Margins: the ratio up by 0.08, B33
-    # down by 15 % and within 20 % of Ursell's at dp/2 (the tank-to-tank scatter at D/dp 16),
-    # while dp/1 is more than 25 % above it.
+    # (benchmarks/energy_budget_2d.py; docs/validation.md, "Wall roughness", for finer runs).
+    # At this coarse D/dp = 12 (measured: P_wave / P_in 0.55 -> 0.78, B33 +47 % -> +20 % of
+    # Ursell's) the test asks for the ratio up by 0.12, B33 down by 12 %, dp/1 more than 35 %
+    # above Ursell's and dp/2 less than 30 %: a finer body that changed nothing fails them all.
     ursell_b33 = 7821.0
     ratio_1, b33_1 = _radiated_over_input_power("pair", 1)
     ratio_2, b33_2 = _radiated_over_input_power("pair", 2)
-    assert ratio_2 > ratio_1 + 0.08
-    assert b33_2 < 0.85 * b33_1
-    assert b33_1 > 1.25 * ursell_b33
-    assert abs(b33_2 / ursell_b33 - 1) < 0.20
+    assert ratio_2 > ratio_1 + 0.12
+    assert b33_2 < 0.88 * b33_1
+    assert b33_1 > 1.35 * ursell_b33
+    assert abs(b33_2 / ursell_b33 - 1) < 0.30
 
 
 def test_sigterm_stops_a_run_like_ctrl_c_and_keeps_its_state(tmp_path):

@@ -14,11 +14,8 @@ from pathlib import Path
 from typing import Any
 
 from . import sph
+from .casefields import CaseError, _Section
 from .errors import InputError, check_name
-
-
-class CaseError(InputError):
-    """A case file (or a command-line override of one) is invalid."""
 
 
 # ---------------------------------------------------------------------------
@@ -185,6 +182,19 @@ class ForcedHeave:
 
 
 @dataclass(frozen=True)
+class Refinement:
+    """[refinement]: forced heave on two resolution levels (docs/refinement.md). The fine level
+    (the run's D/dp) fills a box reaching `margin` body diameters beyond the body's surface, the
+    coarse level (half the D/dp) the rest of the tank. shift: the passive particles' shifting
+    within their level (0.01, the default, keeps the axisymmetric run from opening a void under
+    the box; 0 leaves them where the other level's velocity takes them); velocity: how a passive
+    particle's velocity is taken from the other level ("shepard", the default, or "mls")."""
+    margin: float = 1.0
+    shift: float = 0.01
+    velocity: str = "shepard"
+
+
+@dataclass(frozen=True)
 class TimeDomain:
     """Time-domain settings: steps per wave period, periods simulated, ramp periods, kernel length [s]."""
     steps_per_period: int
@@ -206,12 +216,14 @@ class Case:
     forced_heave: ForcedHeave
     time_domain: TimeDomain
     drag: Any = None   # models.drag.DragTable from [drag], or None: Cd is body.drag_coefficient
+    refinement: Refinement | None = None   # [refinement], or None: one resolution level
 
     @property
     def hash(self) -> str:
         """Hash of the physical content (not the file name or comments)."""
         d = {f.name: asdict(getattr(self, f.name)) for f in fields(self)
-             if f.name not in ("name", "path", "text", "drag")}   # drag: read by the models only, never cached
+             if f.name not in ("name", "path", "text", "drag", "refinement")}
+        # drag: read by the models only, never cached; refinement: the run keys carry the levels a run used
         # fields added later, at the value that gives the behaviour from before they existed,
         # stay out: stored runs and checkpoints of unchanged cases keep their keys
         for (table, key), value in _ADDED_FIELDS.items():
@@ -226,95 +238,7 @@ class Case:
         return self.water.density * self.water.gravity * self.body.waterplane_area
 
 
-# ---------------------------------------------------------------------------
-# validation helpers
-
-class _Section:
-    """Reads one TOML table, tracking which keys were used."""
-
-    def __init__(self, fname: str, prefix: str, table: Any):
-        self.fname = fname
-        self.prefix = prefix
-        if table is None:
-            table = {}
-        if not isinstance(table, dict):
-            raise CaseError(f"{fname}: [{prefix}] must be a table, got {table!r}")
-        self.table = table
-        self.used: set[str] = set()
-
-    def _err(self, key, value, what):
-        return CaseError(f"{self.fname}: {self.prefix}.{key} = {value!r}: {what}")
-
-    def number(self, key, default=None, *, gt=None, ge=None, lt=None, le=None,
-               unit="", allow_inf=False, required=False):
-        self.used.add(key)
-        if key not in self.table:
-            if required:
-                raise CaseError(f"{self.fname}: {self.prefix}.{key} is missing: a number"
-                                + (f" [{unit}]" if unit else "") + " is required")
-            return default
-        v = self.table[key]
-        if allow_inf and isinstance(v, str) and v.strip().lower() in ("inf", "infinite", "deep"):
-            return math.inf
-        if isinstance(v, bool) or not isinstance(v, (int, float)):
-            allowed = "a number" + (' or "inf"' if allow_inf else "")
-            raise self._err(key, v, f"must be {allowed}" + (f" [{unit}]" if unit else ""))
-        v = float(v)
-        if math.isnan(v) or (math.isinf(v) and not allow_inf):
-            raise self._err(key, v, "must be finite")
-        u = f" [{unit}]" if unit else ""
-        if gt is not None and not v > gt:
-            raise self._err(key, v, f"must be > {gt}{u}")
-        if ge is not None and not v >= ge:
-            raise self._err(key, v, f"must be >= {ge}{u}")
-        if lt is not None and not v < lt:
-            raise self._err(key, v, f"must be < {lt}{u}")
-        if le is not None and not v <= le:
-            raise self._err(key, v, f"must be <= {le}{u}")
-        return v
-
-    def integer(self, key, default, *, ge=None, le=None):
-        self.used.add(key)
-        if key not in self.table:
-            return default
-        v = self.table[key]
-        if isinstance(v, bool) or not isinstance(v, int):
-            raise self._err(key, v, "must be an integer")
-        if ge is not None and v < ge:
-            raise self._err(key, v, f"must be >= {ge}")
-        if le is not None and v > le:
-            raise self._err(key, v, f"must be <= {le}")
-        return v
-
-    def choice(self, key, default, allowed):
-        self.used.add(key)
-        if key not in self.table:
-            if default is None:
-                raise CaseError(f"{self.fname}: {self.prefix}.{key} is missing: one of "
-                                + ", ".join(f'"{a}"' for a in allowed) + " is required")
-            return default
-        v = self.table[key]
-        if v not in allowed:
-            raise self._err(key, v, "must be one of " + ", ".join(f'"{a}"' for a in allowed))
-        return v
-
-    def boolean(self, key, default):
-        self.used.add(key)
-        if key not in self.table:
-            return default
-        v = self.table[key]
-        if not isinstance(v, bool):
-            raise self._err(key, v, "must be true or false")
-        return v
-
-    def finish(self):
-        extra = sorted(set(self.table) - self.used)
-        if extra:
-            k = extra[0]
-            raise self._err(k, self.table[k], "unknown key (allowed: " + ", ".join(sorted(self.used)) + ")")
-
-
-_SECTIONS = ("body", "water", "bem", "waves", "pto", "forced_heave", "time_domain", "drag")
+_SECTIONS = ("body", "water", "bem", "waves", "pto", "forced_heave", "time_domain", "drag", "refinement")
 
 
 def _water(fname, raw):
@@ -468,6 +392,18 @@ def _forced_heave(fname, raw, body, waves):
     return forced
 
 
+def _refinement(fname, raw):
+    """[refinement]: two resolution levels in the forced-heave runs (None without the table)."""
+    if "refinement" not in raw:
+        return None
+    s = _Section(fname, "refinement", raw["refinement"])
+    margin = s.number("margin", Refinement.margin, gt=0, le=20, unit="body diameters")
+    shift = s.number("shift", Refinement.shift, ge=0, le=0.1)
+    velocity = s.choice("velocity", Refinement.velocity, ("shepard", "mls"))
+    s.finish()
+    return Refinement(margin, shift, velocity)
+
+
 def _time_domain(fname, raw, water, body):
     """[time_domain]: the Cummins model's steps and periods."""
     s = _Section(fname, "time_domain", raw.get("time_domain"))
@@ -517,6 +453,7 @@ def parse_case(text: str, fname: str = "<case>", base_dir=None) -> Case:
     pto = _pto(fname, raw, water, body, waves)
     forced = _forced_heave(fname, raw, body, waves)
     td = _time_domain(fname, raw, water, body)
+    refinement = _refinement(fname, raw)
     drag = None
     if "drag" in raw:   # SPEC [DC-2]
         from .models.drag import parse_table
@@ -526,7 +463,8 @@ def parse_case(text: str, fname: str = "<case>", base_dir=None) -> Case:
             raise CaseError(str(exc)) from None
 
     return Case(name=name, path=fname, text=text, body=body, water=water, bem=bem,
-                waves=waves, pto=pto, forced_heave=forced, time_domain=td, drag=drag)
+                waves=waves, pto=pto, forced_heave=forced, time_domain=td, drag=drag,
+                refinement=refinement)
 
 
 def load_case(path: str | Path) -> Case:
@@ -539,27 +477,3 @@ def load_case(path: str | Path) -> Case:
     except (OSError, UnicodeDecodeError) as exc:
         raise CaseError(f"{p}: cannot read: {exc}") from None
     return parse_case(text, p.name, p.parent)
-
-
-MAX_POINTS = 100000   # points of a START:STOP:N range (as the case's rao_n and pto.n)
-
-
-def parse_range(text: str, option: str, *, unit: str = "", positive: bool = False):
-    """Parse "START:STOP:N" into (start, stop, n); errors name the option."""
-    parts = str(text).split(":")
-    try:
-        if len(parts) != 3:
-            raise ValueError
-        a, b, n = float(parts[0]), float(parts[1]), int(parts[2])
-    except ValueError:
-        raise CaseError(f"{option} = {text!r}: must be START:STOP:N (two numbers and an integer)") from None
-    u = f" [{unit}]" if unit else ""
-    if not (math.isfinite(a) and math.isfinite(b)):
-        raise CaseError(f"{option} = {text!r}: START and STOP must be finite{u}")
-    if not 2 <= n <= MAX_POINTS:
-        raise CaseError(f"{option} = {text!r}: N must be from 2 to {MAX_POINTS}")
-    if b <= a:
-        raise CaseError(f"{option} = {text!r}: STOP must be > START{u}")
-    if (positive and a <= 0) or a < 0:
-        raise CaseError(f"{option} = {text!r}: START must be {'> 0' if positive else '>= 0'}{u}")
-    return a, b, n

@@ -29,7 +29,7 @@ def bem(case, periods, export, no_cache, bem_file, out, as_json, verbose):
     """
     import numpy as np
     from ..bem import hydro
-    from ..cases import parse_range
+    from ..casefields import parse_range
     c = _load(case)
     rng = parse_range(periods, "--periods", unit="s", positive=True) if periods is not None else None
     if export is not None and not export.parent.is_dir():
@@ -84,7 +84,7 @@ def rao(case, height, cd, periods, b_pto, methods, bem_file, out, as_json, verbo
     """
     import numpy as np
     from ..models import sweeps
-    from ..cases import parse_range
+    from ..casefields import parse_range
     c = _load(case)
     h = c.waves.height if height is None else height
     if not (np.isfinite(h) and h > 0):
@@ -157,7 +157,7 @@ def power_sweep(case, height, period, pto, cd, rng, methods, bem_file, out, as_j
     """
     import numpy as np
     from ..models import sweeps
-    from ..cases import parse_range
+    from ..casefields import parse_range
     c = _load(case)
     h = c.waves.height if height is None else height
     t = c.waves.period if period is None else period

@@ -69,6 +69,9 @@ def simulate(case, out, no_vtk, as_json, quiet, resume):
 @click.option("--remesh/--no-remesh", default=None,
               help="Axisymmetric: split and merge fluid rings whose area V/dp^2 leaves [0.6, 1.7] "
                    "(default: case forced_heave.axi_remesh; docs/axisymmetric.md).")
+@click.option("--refine/--no-refine", default=None,
+              help="Two resolution levels: the D/dp given at the body, in a box one diameter beyond it, and half "
+                   "of it elsewhere (default: on when the case has a [refinement] table; docs/refinement.md).")
 @click.option("--quarter/--full", default=True, show_default=True,
               help="3D: a quarter tank with two symmetry planes (2D: a half); --full: the whole tank.")
 @click.option("--dim", type=click.Choice(["2", "3", "axi"]), default=None,
@@ -93,7 +96,8 @@ def simulate(case, out, no_vtk, as_json, quiet, resume):
 @sweep_options
 @bem_option
 @output_options
-def forced_heave(case, amplitude, period, dp, d_over_dp, alpha, inviscid, b33_source, n_periods, boundary, body_refine, remesh, quarter,
+def forced_heave(case, amplitude, period, dp, d_over_dp, alpha, inviscid, b33_source, n_periods, boundary, body_refine, remesh, refine,
+                 quarter,
                  dim, axisymmetric, dp_sweep, d_over_dp_sweep, amplitudes, forcing_periods, checkpoint_every, workers,
                  scheduler, bem_file, out, as_json, verbose):
     """SPH forced-heave test: added mass A33, radiation damping B33 and drag coefficient Cd
@@ -112,7 +116,7 @@ def forced_heave(case, amplitude, period, dp, d_over_dp, alpha, inviscid, b33_so
                   body_refine=body_refine, remesh=remesh, quarter=quarter, dim=dim, dp_sweep=dp_sweep,
                   d_over_dp_sweep=d_over_dp_sweep, amplitudes=amplitudes, forcing_periods=forcing_periods,
                   checkpoint_every=checkpoint_every, bem_file=bem_file, out=out,
-                  as_json=as_json, verbose=verbose, sweep=sweep_settings(workers, scheduler))
+                  as_json=as_json, verbose=verbose, sweep=sweep_settings(workers, scheduler), refine=refine)
 
 
 def body_options(prefix, per, mass_default):

@@ -67,6 +67,8 @@ class ForcedHeaveSetup:
     body_refine: int = 1          # the body's lattice spacing is dp / body_refine
     cleared: int = 0              # fluid lattice points left out on flat faces (clear_of_flat_faces)
     remesh: bool = False          # axisymmetric: split and merge fluid rings during the run (remesh.py)
+    # two resolution levels (refined.py): spacings, box and particles per level; empty: one level
+    refinement: dict = field(default_factory=dict)
 
     @property
     def kc(self) -> float:
@@ -190,7 +192,7 @@ def _geometry_kind(case, dim, quarter, remesh):
     return geometry, axi, dim, remesh
 
 
-def _point(case, dp, d_over_dp, amplitude, period):
+def _point(case, dp, d_over_dp, amplitude, period, draft_rows=6):
     """setup's spacing, amplitude and period (the case's where not given), checked."""
     b, fh = case.body, case.forced_heave
     D, r, draft = b.diameter, b.radius, b.draft
@@ -209,9 +211,9 @@ def _point(case, dp, d_over_dp, amplitude, period):
     if b.shape == "sphere" and a >= r:
         raise CaseError(f"amplitude = {a:g} m: must be < the sphere's radius {r:g} m")
     n_draft = draft / dp
-    if n_draft < 6:
-        raise CaseError(f"dp = {dp:g} m gives {n_draft:.1f} particles across the draft {draft:g} m: "
-                        f"at least 6 are needed (dp <= {draft / 6:.4g} m, D/dp >= {6 * D / draft:.3g})")
+    if n_draft < draft_rows:
+        raise CaseError(f"dp = {dp:g} m gives {n_draft:.1f} particles across the draft {draft:g} m: at least "
+                        f"{draft_rows} are needed (dp <= {draft / draft_rows:.4g} m, D/dp >= {draft_rows * D / draft:.3g})")
     return dp, a, T
 
 
@@ -243,7 +245,7 @@ def _lattice_measures(b, solid, dp, dim, quarter, axi):
 
 def setup(case: Case, *, dp=None, d_over_dp=None, dim=3, quarter=True, amplitude=None, period=None,
           alpha=None, boundary=None, coefh=None, body_refine=None, remesh=None, offset=0.0,
-          clear_faces=None) -> ForcedHeaveSetup:
+          clear_faces=None, draft_rows=6) -> ForcedHeaveSetup:
     """Particles and solver settings of the forced-heave test of `case`.
 
     dim: 3, 2 (a section per unit length) or "axi" (the body of revolution in the meridian
@@ -258,10 +260,12 @@ def setup(case: Case, *, dp=None, d_over_dp=None, dim=3, quarter=True, amplitude
     of the tank (a free decay's start); a whole number of dp keeps the lattice alignment.
     clear_faces: leave out the fluid points within dp/4 outside the body's flat faces
     (clear_of_flat_faces; None: with body_refine > 1 only).
+    draft_rows: the fewest particles across the draft (a coarse level, whose body is the fine
+    level's, needs 3: refined.setup).
     """
     b, fh = case.body, case.forced_heave
     geometry, axi, dim, remesh = _geometry_kind(case, dim, quarter, remesh)
-    dp, a, T = _point(case, dp, d_over_dp, amplitude, period)
+    dp, a, T = _point(case, dp, d_over_dp, amplitude, period, draft_rows)
     if coefh is None:
         coefh = sph.AXI_COEFH if axi else 1.0
     D, r, draft = b.diameter, b.radius, b.draft

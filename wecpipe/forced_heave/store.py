@@ -82,6 +82,9 @@ def run_key(case, fs, alpha, periods):
               "boundary": fs.settings.boundary}
     if fs.cleared:
         fields["cleared"] = fs.cleared
+    if fs.refinement:   # two levels: the coarse spacing, the box and the coupling's settings
+        r = fs.refinement
+        fields["refinement"] = {k: r[k] for k in ("dp_coarse", "box_lo", "box_hi", "shift", "velocity")}
     if fs.axisymmetric and applied_alpha(case, alpha) < fs.settings.axis_alpha:
         # the near-axis viscosity floor acts (the inviscid run): not the run of earlier versions
         fields["axis_alpha"] = fs.settings.axis_alpha

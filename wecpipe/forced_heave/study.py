@@ -18,9 +18,9 @@ import click
 import numpy as np
 
 from .. import io
-from ..cases import ForcedHeave, load_case
+from ..cases import ForcedHeave, Refinement, load_case
 from ..errors import InputError, SimulationError
-from . import checks, experiment, geometry, output, store
+from . import checks, experiment, geometry, output, refined, store
 from .analysis import analyse_series
 from .output import echo
 
@@ -125,6 +125,11 @@ def _announce(case, fs, periods, b33_bem, as_json):
          f"(wavelength {fs.wavelength:.3g} m), depth {fs.depth:.3g} m; body volume on the lattice "
          f"{fs.body_volume:.4g} vs exact {fs.body_volume_exact:.4g} "
          f"({100 * (fs.body_volume / fs.body_volume_exact - 1):+.1f} %)", as_json)
+    if fs.refinement:
+        echo("  " + refined.describe(fs), as_json)
+        echo("  warning: two resolution levels are experimental (docs/refinement.md): on cylinder2's "
+             "axisymmetric run B33 came within 1 % and A33 within 5 % of the uniform fine run; a wave that "
+             "crosses the box's edges is carried less well than on one level", as_json)
     bad = {k: v for k, v in fs.offsets.items() if v > 0.25}
     if bad:
         what = " and ".join(f"its {k} {v:.2f} dp" for k, v in bad.items())
@@ -175,6 +180,8 @@ def _run_point(case, fs, *, visc_alpha, b33_source, bem_at, periods, n_analysis,
         tag += f"_body{fs.body_refine}"
     if fs.remesh:
         tag += "_remesh"
+    if fs.refinement:   # two levels: the coarse level's D/dp
+        tag += f"_coarse{fs.refinement['d_over_dp_coarse']:.4g}"
     point = point_tag(case, fs)
     tag += point
     main_tag = tag + ("_inviscid" if visc_alpha == 0 else f"_alpha{visc_alpha:g}")
@@ -209,7 +216,7 @@ def _run_point(case, fs, *, visc_alpha, b33_source, bem_at, periods, n_analysis,
            "tank": {"half_width": fs.half_width, "depth": fs.depth, "wavelength": fs.wavelength,
                     "damping_length": fs.damping_length, "return_periods": back},
            "lattice_offsets": fs.offsets, "fluid_left_out": fs.cleared, "wall_force": fs.settings.wall_force,
-           "body_refine": fs.body_refine, "remesh": fs.remesh,
+           "body_refine": fs.body_refine, "remesh": fs.remesh, "refinement": fs.refinement or None,
            "axis_alpha": fs.settings.axis_alpha if fs.axisymmetric else None,
            "c0": fs.settings.c0, "delta": fs.settings.delta,
            "alpha_applied": store.applied_alpha(case, visc_alpha),
@@ -241,7 +248,7 @@ def _point_task(case_path, setup_kw, run_kw):
     """One point of a sweep on a Dask worker: the case read and the point set up there (the same
     deterministic set-up as here), then run as _run_point, without the live progress line."""
     case = load_case(case_path)
-    return _run_point(case, geometry.setup(case, **setup_kw), live=False, **run_kw)
+    return _run_point(case, refined.setup(case, **setup_kw), live=False, **run_kw)
 
 
 def _run_all(case_path, case, setups, run_kw, sweep):
@@ -277,8 +284,10 @@ def _running(out):
 
 def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33_source, n_periods, boundary,
             body_refine=None, remesh=None, checkpoint_every=None, amplitudes=None, forcing_periods=None,
-            quarter, dim, dp_sweep, d_over_dp_sweep, bem_file, out, as_json, verbose, sweep=None):
+            quarter, dim, dp_sweep, d_over_dp_sweep, bem_file, out, as_json, verbose, sweep=None, refine=None):
     case = load_case(case_path)
+    # two levels: --refine / --no-refine, else the case's [refinement] (its settings either way)
+    refinement = case.refinement if refine is None else ((case.refinement or Refinement()) if refine else None)
     fh = case.forced_heave
     for many, many_v, one, one_v in (("--amplitudes", amplitudes, "--amplitude", amplitude),
                                      ("--forcing-periods", forcing_periods, "--period", period)):
@@ -306,8 +315,9 @@ def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33
         for t in pers:
             for kind, v in resolutions:
                 kw = dict(dim=dim, quarter=quarter, amplitude=a, period=t, boundary=boundary,
-                          body_refine=body_refine, remesh=remesh, **({"dp": v} if kind == "dp" else {"d_over_dp": v}))
-                setups.append((kw, geometry.setup(case, **kw)))
+                          body_refine=body_refine, remesh=remesh, refinement=refinement,
+                          **({"dp": v} if kind == "dp" else {"d_over_dp": v}))
+                setups.append((kw, refined.setup(case, **kw)))
     bem_at = _bem_at(case, [fs for _, fs in setups], dim, bem_file, needed=b33_source == "bem" and not inviscid)
     run_kw = dict(visc_alpha=visc_alpha, b33_source=b33_source, bem_at=bem_at, periods=periods,
                   n_analysis=n_analysis, out=out, as_json=as_json, verbose=verbose, checkpoint_every=checkpoint_every)

@@ -24,7 +24,7 @@ import numpy as np
 from .. import _core, sph
 from ..io import particles as particles_io
 from ..io import runstate
-from ..cases import CaseError, _Section
+from ..casefields import CaseError, _Section
 from ..errors import check_name
 
 

@@ -1,0 +1,121 @@
+"""Field checks of the case files and options: the one-line errors that name the file, the key,
+the value and what is allowed (wecpipe.cases reads the sections through them)."""
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from .errors import InputError
+
+
+class CaseError(InputError):
+    """A case file (or a command-line override of one) is invalid."""
+
+
+class _Section:
+    """Reads one TOML table, tracking which keys were used."""
+
+    def __init__(self, fname: str, prefix: str, table: Any):
+        self.fname = fname
+        self.prefix = prefix
+        if table is None:
+            table = {}
+        if not isinstance(table, dict):
+            raise CaseError(f"{fname}: [{prefix}] must be a table, got {table!r}")
+        self.table = table
+        self.used: set[str] = set()
+
+    def _err(self, key, value, what):
+        return CaseError(f"{self.fname}: {self.prefix}.{key} = {value!r}: {what}")
+
+    def number(self, key, default=None, *, gt=None, ge=None, lt=None, le=None,
+               unit="", allow_inf=False, required=False):
+        self.used.add(key)
+        if key not in self.table:
+            if required:
+                raise CaseError(f"{self.fname}: {self.prefix}.{key} is missing: a number"
+                                + (f" [{unit}]" if unit else "") + " is required")
+            return default
+        v = self.table[key]
+        if allow_inf and isinstance(v, str) and v.strip().lower() in ("inf", "infinite", "deep"):
+            return math.inf
+        if isinstance(v, bool) or not isinstance(v, (int, float)):
+            allowed = "a number" + (' or "inf"' if allow_inf else "")
+            raise self._err(key, v, f"must be {allowed}" + (f" [{unit}]" if unit else ""))
+        v = float(v)
+        if math.isnan(v) or (math.isinf(v) and not allow_inf):
+            raise self._err(key, v, "must be finite")
+        u = f" [{unit}]" if unit else ""
+        if gt is not None and not v > gt:
+            raise self._err(key, v, f"must be > {gt}{u}")
+        if ge is not None and not v >= ge:
+            raise self._err(key, v, f"must be >= {ge}{u}")
+        if lt is not None and not v < lt:
+            raise self._err(key, v, f"must be < {lt}{u}")
+        if le is not None and not v <= le:
+            raise self._err(key, v, f"must be <= {le}{u}")
+        return v
+
+    def integer(self, key, default, *, ge=None, le=None):
+        self.used.add(key)
+        if key not in self.table:
+            return default
+        v = self.table[key]
+        if isinstance(v, bool) or not isinstance(v, int):
+            raise self._err(key, v, "must be an integer")
+        if ge is not None and v < ge:
+            raise self._err(key, v, f"must be >= {ge}")
+        if le is not None and v > le:
+            raise self._err(key, v, f"must be <= {le}")
+        return v
+
+    def choice(self, key, default, allowed):
+        self.used.add(key)
+        if key not in self.table:
+            if default is None:
+                raise CaseError(f"{self.fname}: {self.prefix}.{key} is missing: one of "
+                                + ", ".join(f'"{a}"' for a in allowed) + " is required")
+            return default
+        v = self.table[key]
+        if v not in allowed:
+            raise self._err(key, v, "must be one of " + ", ".join(f'"{a}"' for a in allowed))
+        return v
+
+    def boolean(self, key, default):
+        self.used.add(key)
+        if key not in self.table:
+            return default
+        v = self.table[key]
+        if not isinstance(v, bool):
+            raise self._err(key, v, "must be true or false")
+        return v
+
+    def finish(self):
+        extra = sorted(set(self.table) - self.used)
+        if extra:
+            k = extra[0]
+            raise self._err(k, self.table[k], "unknown key (allowed: " + ", ".join(sorted(self.used)) + ")")
+
+
+MAX_POINTS = 100000   # points of a START:STOP:N range (as the case's rao_n and pto.n)
+
+
+def parse_range(text: str, option: str, *, unit: str = "", positive: bool = False):
+    """Parse "START:STOP:N" into (start, stop, n); errors name the option."""
+    parts = str(text).split(":")
+    try:
+        if len(parts) != 3:
+            raise ValueError
+        a, b, n = float(parts[0]), float(parts[1]), int(parts[2])
+    except ValueError:
+        raise CaseError(f"{option} = {text!r}: must be START:STOP:N (two numbers and an integer)") from None
+    u = f" [{unit}]" if unit else ""
+    if not (math.isfinite(a) and math.isfinite(b)):
+        raise CaseError(f"{option} = {text!r}: START and STOP must be finite{u}")
+    if not 2 <= n <= MAX_POINTS:
+        raise CaseError(f"{option} = {text!r}: N must be from 2 to {MAX_POINTS}")
+    if b <= a:
+        raise CaseError(f"{option} = {text!r}: STOP must be > START{u}")
+    if (positive and a <= 0) or a < 0:
+        raise CaseError(f"{option} = {text!r}: START must be {'> 0' if positive else '>= 0'}{u}")
+    return a, b, n
