@@ -53,6 +53,42 @@ def ladder_rows(case_name, d_over_dp, tank, zone, periods=3):
     return pick(tank, zone), pick(2.0, 1.0)
 
 
+def _case_copy(case_path, out, sets):
+    """A copy of the case in `out` with the [forced_heave] keys of `sets` replaced."""
+    out.mkdir(parents=True, exist_ok=True)
+    run_case = out / case_path.name
+    lines, section = [], None
+    for ln in case_path.read_text().splitlines():
+        if ln.strip().startswith("["):
+            section = ln.strip()
+        if section == "[forced_heave]" and ln.split("=")[0].strip() in sets:
+            continue
+        lines.append(ln)
+    if "[forced_heave]" not in lines:
+        lines.append("[forced_heave]")
+    i = lines.index("[forced_heave]")
+    lines[i + 1:i + 1] = [f"{k} = {v}" for k, v in sets.items()]
+    run_case.write_text("\n".join(lines) + "\n")
+    return run_case
+
+
+def _result(args, run_case, out):
+    """The run's --json result, read back (--read) or from running the command: (result, the
+    command, its wall time, whether it resumed from a checkpoint)."""
+    if args.read:
+        return json.loads(Path(args.read).read_text()), f"(read back from {args.read})", args.command_wall, False
+    resumed = any(out.glob(".*.checkpoint.h5")) if out.exists() else False
+    cmd = ["wecpipe", "forced-heave", str(run_case), "--json", "--out", str(out)]
+    command = " ".join(cmd)
+    print(command, flush=True)
+    t0 = time.perf_counter()
+    p = subprocess.run(cmd, stdout=subprocess.PIPE, text=True)
+    wall = time.perf_counter() - t0
+    if p.returncode != 0:
+        sys.exit(f"the command failed (exit status {p.returncode}); nothing recorded")
+    return json.loads(p.stdout), command, wall, resumed
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--case", default=str(ROOT / "cases" / "cylinder2_axi.toml"))
@@ -80,38 +116,10 @@ def main():
         sets.update(tank_wavelengths=repr(tank), damping_wavelengths=repr(zone))
     run_case = case_path
     if sets:   # a copy of the case with these [forced_heave] keys (the loader checks them)
-        out.mkdir(parents=True, exist_ok=True)
-        run_case = out / case_path.name
-        lines, section = [], None
-        for ln in case_path.read_text().splitlines():
-            if ln.strip().startswith("["):
-                section = ln.strip()
-            if section == "[forced_heave]" and ln.split("=")[0].strip() in sets:
-                continue
-            lines.append(ln)
-        if "[forced_heave]" not in lines:
-            lines.append("[forced_heave]")
-        i = lines.index("[forced_heave]")
-        lines[i + 1:i + 1] = [f"{k} = {v}" for k, v in sets.items()]
-        run_case.write_text("\n".join(lines) + "\n")
+        run_case = _case_copy(case_path, out, sets)
         case = load_case(run_case)
         fh = case.forced_heave
-    resumed = False
-    if args.read:
-        result = json.loads(Path(args.read).read_text())
-        command = f"(read back from {args.read})"
-        wall = args.command_wall
-    else:
-        resumed = any(out.glob(".*.checkpoint.h5")) if out.exists() else False
-        cmd = ["wecpipe", "forced-heave", str(run_case), "--json", "--out", str(out)]
-        command = " ".join(cmd)
-        print(command, flush=True)
-        t0 = time.perf_counter()
-        p = subprocess.run(cmd, stdout=subprocess.PIPE, text=True)
-        wall = time.perf_counter() - t0
-        if p.returncode != 0:
-            sys.exit(f"the command failed (exit status {p.returncode}); nothing recorded")
-        result = json.loads(p.stdout)
+    result, command, wall, resumed = _result(args, run_case, out)
     cd, spread = result["drag_coefficient"], result["spread"]["drag_coefficient"]
     row = {"case": case.name, "d_over_dp": result["d_over_dp"], "coefsound": fh.coefsound,
            "periods": result.get("periods"), "dissipation_coefsound": fh.dissipation_coefsound,

@@ -70,18 +70,9 @@ def _remeshed_set(setup_particles: sph.ParticleSet, st) -> sph.ParticleSet:
                            ps.nbodies, ghost)
 
 
-def run(fs: ForcedHeaveSetup, periods: int, *, progress=None, snapshot=True, every=None,
-        callback=None, resume=None, checkpoint=None, checkpoint_every=600.0) -> ForcedHeaveRun:
-    """Run the forced-heave test for `periods` wave periods; callback(sim) is called whenever
-    the simulated time passes a multiple of `every` (a probe, e.g. wave gauges).
-
-    Checkpoints: checkpoint(state) is called about every `checkpoint_every` seconds of wall
-    time and once more when the run is interrupted (Ctrl-C), with `state` a dict of numpy
-    arrays and numbers (particle fields in id order, time, steps, the force history so far,
-    wall time, area range); run(..., resume=state) continues from it. The particle state
-    between two steps is all the solver carries (the time step is recomputed from it), so a
-    resumed run follows the uninterrupted one to round-off (summation order after the re-sort).
-    """
+def _settings_and_motion(fs: ForcedHeaveSetup, periods):
+    """The run's solver settings (damping band, start-up relaxation), its end time and the
+    motion table (t, z, v)."""
     # damping over the outer band of the tank (a square band in 3D), rate 3 omega: a wave
     # crossing the zone (about one period) is attenuated by exp(-3 omega T / 3) ~ e^-6
     inner = fs.half_width - fs.damping_length
@@ -94,68 +85,88 @@ def run(fs: ForcedHeaveSetup, periods: int, *, progress=None, snapshot=True, eve
                                "damping_rate": 3.0 * fs.omega, "relax": relax})
     t_end = periods * 2 * math.pi / fs.omega
     t, z, v = motion_table(fs.omega, fs.amplitude, t_end + 1.0)
-    zeros = np.zeros_like(t)
+    return st, t_end, (t, z, v)
 
-    def new_sim(particles):
-        s_ = sph.make_simulation(st, particles)
+
+class _Runner:
+    """One forced-heave run in segments: the simulation (rebuilt when rings are split and
+    merged), the force history of earlier simulations, the area range and the checkpoints."""
+
+    def __init__(self, fs, settings, motion, checkpoint, checkpoint_every, progress):
+        self.fs, self.st, self.motion = fs, settings, motion
+        self.checkpoint, self.checkpoint_every, self.progress = checkpoint, checkpoint_every, progress
+        self.area = [math.inf, -math.inf]
+        self.prev_t, self.prev_f, self.prev_wall = np.zeros(0), np.zeros(0), 0.0
+        self.remeshed = {"split": 0, "merged": 0}
+        self.sim = None
+        self.t0 = self.last_ckpt = _time.perf_counter()
+
+    def new_sim(self, particles):
+        t, z, v = self.motion
+        zeros = np.zeros_like(t)
+        s_ = sph.make_simulation(self.st, particles)
         s_.set_motion(0, t, zeros, zeros, z, zeros, zeros, v, [0.0, 0.0, 0.0])
         return s_
-    area = [math.inf, -math.inf]
-    prev_t, prev_f, prev_wall = np.zeros(0), np.zeros(0), 0.0
-    remeshed = {"split": 0, "merged": 0}
-    if resume is not None:
+
+    def start(self, resume):
+        """The simulation at t = 0, or restored from a checkpoint's state."""
+        fs = self.fs
+        if resume is None:
+            self.sim = self.new_sim(fs.particles)
+            return
         ps = fs.particles
         if "mass" in resume:   # a run that split and merged rings: its own particle set
             ps = _remeshed_set(fs.particles, resume)
         elif len(resume["x"]) != fs.particles.n:
             raise ValueError(f"resume: the state has {len(resume['x'])} particles, this setup {fs.particles.n}")
-        sim = new_sim(ps)
-        sim.restore(*(np.asarray(resume[k], dtype=float) for k in STATE_FIELDS), float(resume["time"]),
-                    int(resume["steps"]))
-        prev_t, prev_f = np.asarray(resume["force_time"], float), np.asarray(resume["force"], float)
-        prev_wall = float(resume["wall_time"])
-        area = [float(resume["area_range"][0]), float(resume["area_range"][1])]
-        remeshed = {"split": int(resume.get("split", 0)), "merged": int(resume.get("merged", 0))}
-    else:
-        sim = new_sim(fs.particles)
-    t0 = _time.perf_counter()
-    cur = {"sim": sim, "prev_t": prev_t, "prev_f": prev_f}
+        self.sim = self.new_sim(ps)
+        self.sim.restore(*(np.asarray(resume[k], dtype=float) for k in STATE_FIELDS), float(resume["time"]),
+                         int(resume["steps"]))
+        self.prev_t, self.prev_f = np.asarray(resume["force_time"], float), np.asarray(resume["force"], float)
+        self.prev_wall = float(resume["wall_time"])
+        self.area = [float(resume["area_range"][0]), float(resume["area_range"][1])]
+        self.remeshed = {"split": int(resume.get("split", 0)), "merged": int(resume.get("merged", 0))}
 
-    def history(s):
+    def history(self, s):
+        """The force history so far: earlier simulations' and this one's."""
         bf = s.body_forces(0)
-        return (np.concatenate([cur["prev_t"], np.asarray(bf["time"])]),
-                np.concatenate([cur["prev_f"], np.asarray(bf["fz"]) * fs.symmetry_factor]))
+        return (np.concatenate([self.prev_t, np.asarray(bf["time"])]),
+                np.concatenate([self.prev_f, np.asarray(bf["fz"]) * self.fs.symmetry_factor]))
 
-    def state(s):
+    def watch_area(self, s):
+        lo_, hi_, _n = s.area_monitor()
+        self.area[0], self.area[1] = min(self.area[0], lo_), max(self.area[1], hi_)
+
+    def state(self, s):
+        """The checkpoint state (see run)."""
         arr = s.arrays()
         order = np.argsort(arr["id"])
-        ft, ff = history(s)
+        ft, ff = self.history(s)
         lo_, hi_, _n = s.area_monitor()
         st_ = {**{k: np.asarray(arr[k])[order] for k in STATE_FIELDS}, "time": s.time, "steps": s.steps,
-               "force_time": ft, "force": ff, "wall_time": prev_wall + _time.perf_counter() - t0,
-               "area_range": (min(area[0], lo_), max(area[1], hi_))}
-        if fs.remesh:   # the particle set changes: the state carries it (ring masses, kinds)
+               "force_time": ft, "force": ff, "wall_time": self.prev_wall + _time.perf_counter() - self.t0,
+               "area_range": (min(self.area[0], lo_), max(self.area[1], hi_))}
+        if self.fs.remesh:   # the particle set changes: the state carries it (ring masses, kinds)
+            r = self.remeshed
             st_.update(mass=np.asarray(arr["mass"])[order], kind=np.asarray(arr["kind"])[order],
-                       split=remeshed["split"], merged=remeshed["merged"], next_remesh=remeshed["next"])
+                       split=r["split"], merged=r["merged"], next_remesh=r["next"])
         return st_
-    last_ckpt = [_time.perf_counter()]
 
-    def monitor(s, rate, eta):
+    def monitor(self, s, rate, eta):
         # SPEC section 5b: the particle area drifts as 1/r; tracked about once a second
-        lo_, hi_, _n = s.area_monitor()
-        area[0], area[1] = min(area[0], lo_), max(area[1], hi_)
-        if progress:
-            progress(s, rate, eta)
-        if checkpoint is not None and _time.perf_counter() - last_ckpt[0] >= checkpoint_every:
-            checkpoint(state(s))
-            last_ckpt[0] = _time.perf_counter()
+        self.watch_area(s)
+        if self.progress:
+            self.progress(s, rate, eta)
+        if self.checkpoint is not None and _time.perf_counter() - self.last_ckpt >= self.checkpoint_every:
+            self.checkpoint(self.state(s))
+            self.last_ckpt = _time.perf_counter()
 
-    def _remesh_pass(sim):
+    def remesh_pass(self, seg):
         """One splitting and merging pass (remesh.py) between two steps: the simulation is
         rebuilt from the state when the particle set changed."""
-        remeshed["next"] += seg
-        lo_, hi_, _n = sim.area_monitor()
-        area[0], area[1] = min(area[0], lo_), max(area[1], hi_)
+        sim, fs = self.sim, self.fs
+        self.remeshed["next"] += seg
+        self.watch_area(sim)
         arr = sim.arrays()
         order = np.argsort(arr["id"])
         pos = np.column_stack([np.asarray(arr[k])[order] for k in ("x", "y", "z")])
@@ -166,51 +177,73 @@ def run(fs: ForcedHeaveSetup, periods: int, *, progress=None, snapshot=True, eve
             return
         new_state = {"x": res.pos[:, 0], "y": res.pos[:, 1], "z": res.pos[:, 2], "vx": res.vel[:, 0],
                      "vy": res.vel[:, 1], "vz": res.vel[:, 2], "rho": res.rho, "mass": res.mass, "kind": res.kind}
-        nsim = new_sim(_remeshed_set(fs.particles, new_state))
+        nsim = self.new_sim(_remeshed_set(fs.particles, new_state))
         nsim.restore(*(np.asarray(new_state[k], dtype=float) for k in STATE_FIELDS), sim.time, sim.steps)
         # only now, with the new simulation built, does the run take it on
-        cur["prev_t"], cur["prev_f"] = history(sim)
-        remeshed["split"] += res.split
-        remeshed["merged"] += res.merged
-        cur["sim"] = nsim
+        self.prev_t, self.prev_f = self.history(sim)
+        self.remeshed["split"] += res.split
+        self.remeshed["merged"] += res.merged
+        self.sim = nsim
 
-    # splitting and merging (axisymmetric, fs.remesh) between segments of REMESH_PER_PERIOD per
-    # period, from the end of the start-up relaxation on; without it, one segment. A resumed run
-    # takes the next pass's time from its state (one saved at a pass's time, before the pass,
-    # would otherwise skip it).
-    seg = period / REMESH_PER_PERIOD
-    if not fs.remesh:
-        remeshed["next"] = math.inf
-    elif resume is None or "next_remesh" not in resume:
-        remeshed["next"] = (max(relax[0] if relax else 0.0, sim.time) // seg + 1) * seg
-    else:
-        remeshed["next"] = float(resume["next_remesh"])
-    while True:
-        sim = cur["sim"]
-        stats = sph.run(sim, min(t_end, remeshed["next"]), progress=monitor, every=every, callback=callback,
-                        report_every=min(1.0, checkpoint_every) if checkpoint is not None else 1.0)
-        if stats.interrupted or sim.time >= t_end - 1e-12:
-            break
-        try:
-            _remesh_pass(sim)
-        except KeyboardInterrupt:   # Ctrl-C during a pass: the state from before it is saved below
-            remeshed["next"] -= seg
-            stats.interrupted = True
-            break
-    sim = cur["sim"]
+    def segments(self, t_end, resume, every, callback):
+        """Run to t_end: splitting and merging (axisymmetric, fs.remesh) between segments of
+        REMESH_PER_PERIOD per period, from the end of the start-up relaxation on; without it,
+        one segment. A resumed run takes the next pass's time from its state (one saved at a
+        pass's time, before the pass, would otherwise skip it). Returns the last run's stats."""
+        seg = 2 * math.pi / self.fs.omega / REMESH_PER_PERIOD
+        relax = self.st.relax
+        if not self.fs.remesh:
+            self.remeshed["next"] = math.inf
+        elif resume is None or "next_remesh" not in resume:
+            self.remeshed["next"] = (max(relax[0] if relax else 0.0, self.sim.time) // seg + 1) * seg
+        else:
+            self.remeshed["next"] = float(resume["next_remesh"])
+        report = min(1.0, self.checkpoint_every) if self.checkpoint is not None else 1.0
+        while True:
+            sim = self.sim
+            stats = sph.run(sim, min(t_end, self.remeshed["next"]), progress=self.monitor, every=every,
+                            callback=callback, report_every=report)
+            if stats.interrupted or sim.time >= t_end - 1e-12:
+                return stats
+            try:
+                self.remesh_pass(seg)
+            except KeyboardInterrupt:   # Ctrl-C during a pass: the state from before it is saved
+                self.remeshed["next"] -= seg
+                stats.interrupted = True
+                return stats
+
+
+def run(fs: ForcedHeaveSetup, periods: int, *, progress=None, snapshot=True, every=None,
+        callback=None, resume=None, checkpoint=None, checkpoint_every=600.0) -> ForcedHeaveRun:
+    """Run the forced-heave test for `periods` wave periods; callback(sim) is called whenever
+    the simulated time passes a multiple of `every` (a probe, e.g. wave gauges).
+
+    Checkpoints: checkpoint(state) is called about every `checkpoint_every` seconds of wall
+    time and once more when the run is interrupted (Ctrl-C), with `state` a dict of numpy
+    arrays and numbers (particle fields in id order, time, steps, the force history so far,
+    wall time, area range); run(..., resume=state) continues from it. The particle state
+    between two steps is all the solver carries (the time step is recomputed from it), so a
+    resumed run follows the uninterrupted one to round-off (summation order after the re-sort).
+    """
+    st, t_end, motion = _settings_and_motion(fs, periods)
+    r = _Runner(fs, st, motion, checkpoint, checkpoint_every, progress)
+    r.start(resume)
+    r.t0 = r.last_ckpt = _time.perf_counter()
+    stats = r.segments(t_end, resume, every, callback)
+    sim = r.sim
     if stats.interrupted and checkpoint is not None:
-        checkpoint(state(sim))
-    wall = prev_wall + _time.perf_counter() - t0
+        checkpoint(r.state(sim))
+    wall = r.prev_wall + _time.perf_counter() - r.t0
     lo_, hi_, _n = sim.area_monitor()
-    area = (min(area[0], lo_), max(area[1], hi_))
-    tt, fz = history(sim)
+    area = (min(r.area[0], lo_), max(r.area[1], hi_))
+    tt, fz = r.history(sim)
     snap = None
     if snapshot:
-        arr = sim.arrays()
-        arr["vorticity"] = sim.vorticity()
-        snap = arr
+        snap = sim.arrays()
+        snap["vorticity"] = sim.vorticity()
+    t, z, v = motion
     return ForcedHeaveRun(fs, tt, fz, np.interp(tt, t, z), np.interp(tt, t, v), wall, sim.steps, snap,
-                          stats.interrupted, area, remeshed["split"], remeshed["merged"], sim.size)
+                          stats.interrupted, area, r.remeshed["split"], r.remeshed["merged"], sim.size)
 
 
 def column_elevation(arrays, gauges, fs: ForcedHeaveSetup):

@@ -243,6 +243,85 @@ def _lattice_measures(b, solid, dp, dim, quarter, axi):
     return factor, vol, vol_exact, area_exact, area_lat
 
 
+def _check_size(quarter, half, depth, dp, dim):
+    """Refuse a tank of more than MAX_PARTICLES fluid lattice points before building it."""
+    n_est = ((1 if quarter else 2) * half / dp) ** (dim - 1) * depth / dp
+    if n_est > MAX_PARTICLES:
+        raise CaseError(f"the forced-heave tank would hold about {n_est:.3g} particles (half-width {half:.3g} m, "
+                        f"depth {depth:.3g} m, dp = {dp:.3g} m): more than {MAX_PARTICLES:.0e}; reduce "
+                        "forced_heave.tank_wavelengths or tank_depth, or coarsen dp")
+
+
+def _tank_box(half, depth, wall_top, dim, quarter):
+    """The tank's corners (lo, hi): a quarter (or a half in 2D) starts at the symmetry planes."""
+    lo = [-half, -half if dim == 3 else 0.0, -depth]
+    hi = [half, half if dim == 3 else 0.0, wall_top]
+    if quarter:
+        lo[0] = 0.0
+        if dim == 3:
+            lo[1] = 0.0
+    return lo, hi
+
+
+def _body_refine(fh, body_refine):
+    """The body lattice's refinement K (dp / K), the option's or the case's, checked."""
+    refine = fh.body_refine if body_refine is None else body_refine
+    if isinstance(refine, bool) or int(refine) != refine or not 1 <= refine <= 4:
+        raise CaseError(f"body_refine = {refine!r}: must be an integer from 1 to 4")
+    return int(refine)
+
+
+def _body_solid(shape, dim, quarter, r, draft, top_body, dp, lo, depth):
+    """The body's solid region on the tank's lattice (its lattice measures come from it) and
+    the lattice-snapped box (blo, bhi) around it."""
+    solid_lo = [-(r + dp), -(r + dp) if dim == 3 else 0.0, -draft - dp]
+    solid_hi = [r + dp, r + dp if dim == 3 else 0.0, top_body + dp]
+    if quarter:
+        solid_lo[0] = 0.0
+        if dim == 3:
+            solid_lo[1] = 0.0
+    # snap the body box to the tank lattice
+    def snap(v):
+        return [math.floor((v[0] - lo[0]) / dp) * dp + lo[0], v[1] if dim == 2 else math.floor((v[1] - lo[1]) / dp) * dp + lo[1],
+                math.floor((v[2] + depth) / dp) * dp - depth]
+    blo = snap(solid_lo)
+    bhi = [blo[i] + math.ceil((solid_hi[i] - blo[i]) / dp) * dp if not (dim == 2 and i == 1) else 0.0 for i in range(3)]
+    body_box = sph.lattice(blo, bhi, dp, dim)
+    inside = inside_body(body_box, shape, dim, r, draft, top_body)
+    return body_box[inside], blo, bhi
+
+
+def _tank_walls(lo, hi, dp, dim, layers, quarter):
+    """The tank's wall particles and their mDBC ghost nodes."""
+    walls = sph.box_walls(lo, hi, dp, dim, layers)
+    wall_ghost = sph.box_wall_ghosts(walls, lo, hi, dim)
+    if quarter:
+        # no walls on the symmetry planes: their images continue the far walls and the floor
+        sel = walls[:, 0] > lo[0]
+        if dim == 3:
+            sel &= walls[:, 1] > 0.0
+        walls, wall_ghost = walls[sel], wall_ghost[sel]
+    return walls, wall_ghost
+
+
+def _solver_settings(case, dim, dp, coefh, axi, depth, alpha, boundary, lo, hi, quarter):
+    """The forced-heave run's SolverSettings (before the run adds its damping band)."""
+    fh, g = case.forced_heave, case.water.gravity
+    c0 = fh.coefsound * math.sqrt(g * depth)
+    # forced_heave.dissipation_coefsound: alpha, delta and the near-axis floor given at another
+    # c0, scaled so that alpha c0 and delta c0 (the [SPH-3] and [SPH-5] terms, about h c0) are
+    # those of that c0 (1 by default); benchmarks/axi_same_dissipation.py: Cd stays, in fewer steps
+    ds = fh.dissipation_scale
+    return sph.SolverSettings(dim=dim, dp=dp, c0=c0, coefh=coefh, rho0=case.water.density, gravity=g,
+                              axisymmetric=axi, axi_momentum=fh.axi_momentum, wall_force=fh.wall_force,
+                              alpha=(fh.alpha if alpha is None else alpha) * ds,
+                              delta=sph.SolverSettings.delta * ds,
+                              axis_alpha=fh.axi_axis_alpha * ds if axi else 0.0,
+                              boundary=fh.boundary if boundary is None else boundary,
+                              lo=tuple(lo), hi=tuple(hi),
+                              symmetry=((0.0 if quarter and not axi else None), (0.0 if quarter and dim == 3 else None)))
+
+
 def setup(case: Case, *, dp=None, d_over_dp=None, dim=3, quarter=True, amplitude=None, period=None,
           alpha=None, boundary=None, coefh=None, body_refine=None, remesh=None, offset=0.0,
           clear_faces=None, draft_rows=6) -> ForcedHeaveSetup:
@@ -273,51 +352,20 @@ def setup(case: Case, *, dp=None, d_over_dp=None, dim=3, quarter=True, amplitude
     g, rho0 = case.water.gravity, case.water.density
     depth, lam, half = tank_size(case, omega, dp)
     ldamp = fh.damping_wavelengths * lam
-    n_est = ((1 if quarter else 2) * half / dp) ** (dim - 1) * depth / dp   # fluid lattice points
-    if n_est > MAX_PARTICLES:
-        raise CaseError(f"the forced-heave tank would hold about {n_est:.3g} particles (half-width {half:.3g} m, "
-                        f"depth {depth:.3g} m, dp = {dp:.3g} m): more than {MAX_PARTICLES:.0e}; reduce "
-                        "forced_heave.tank_wavelengths or tank_depth, or coarsen dp")
+    _check_size(quarter, half, depth, dp, dim)
     top_body = a + max(3 * dp, 0.5 * draft) if b.shape == "cylinder" else r
     wall_top = a + max(4 * dp, 0.2 * depth)
     layers = sph.wall_layers(dp, dim, coefh)
     shell = layers * dp
 
     # one lattice over the tank; the body occupies its solid region
-    lo = [-half, -half if dim == 3 else 0.0, -depth]
-    hi = [half, half if dim == 3 else 0.0, wall_top]
-    if quarter:
-        lo[0] = 0.0
-        if dim == 3:
-            lo[1] = 0.0
+    lo, hi = _tank_box(half, depth, wall_top, dim, quarter)
     water = sph.lattice((lo[0], lo[1], -depth), (hi[0], hi[1], 0.0), dp, dim)
-    solid_lo = [-(r + dp), -(r + dp) if dim == 3 else 0.0, -draft - dp]
-    solid_hi = [r + dp, r + dp if dim == 3 else 0.0, top_body + dp]
-    if quarter:
-        solid_lo[0] = 0.0
-        if dim == 3:
-            solid_lo[1] = 0.0
-    # snap the body box to the tank lattice
-    def snap(v):
-        return [math.floor((v[0] - lo[0]) / dp) * dp + lo[0], v[1] if dim == 2 else math.floor((v[1] - lo[1]) / dp) * dp + lo[1],
-                math.floor((v[2] + depth) / dp) * dp - depth]
-    blo = snap(solid_lo)
-    bhi = [blo[i] + math.ceil((solid_hi[i] - blo[i]) / dp) * dp if not (dim == 2 and i == 1) else 0.0 for i in range(3)]
-    body_box = sph.lattice(blo, bhi, dp, dim)
-    inside = inside_body(body_box, b.shape, dim, r, draft, top_body)
-    solid = body_box[inside]   # the body on the fluid's lattice: its measures below
-    refine = fh.body_refine if body_refine is None else body_refine
-    if isinstance(refine, bool) or int(refine) != refine or not 1 <= refine <= 4:
-        raise CaseError(f"body_refine = {refine!r}: must be an integer from 1 to 4")
-    refine = int(refine)
-    # the fine lattice fills the true shape, which smooths a curved surface's staircase: that
-    # staircase, not the graininess of a flat wall, is most of a rough body's loss (the 2D circle
-    # at D/dp = 16: the fine lattice over the coarse body's cells, the same staircase, gave B33
-    # +30 % against +36 % at dp and +6 % with the true shape). Where a fluid particle's cell
-    # reaches into the true shape, its nearest body particles start closer than dp (the circle:
-    # up to 4 g of start-up push on the first fluid row at dp/2, measured; a flat face midway
-    # between lattice lines has none): the first steps of the ramp push it out. Fluid points
-    # on a flat face are left out (clear_of_flat_faces).
+    solid, blo, bhi = _body_solid(b.shape, dim, quarter, r, draft, top_body, dp, lo, depth)
+    refine = _body_refine(fh, body_refine)
+    # the fine lattice fills the true shape, which smooths a curved surface's staircase (most of
+    # a rough body's loss: docs/validation.md, "Wall roughness"); fluid points on a flat face
+    # that would start among its particles are left out (clear_of_flat_faces)
     body_pts, body_ghost = body_shell(solid, blo, bhi, b.shape, dim, r, draft, top_body, dp, shell, refine)
     body_pts = body_pts + np.array([0.0, 0.0, offset])
     lifted = water - np.array([0.0, 0.0, offset])   # the water lattice seen from the raised body
@@ -328,28 +376,8 @@ def setup(case: Case, *, dp=None, d_over_dp=None, dim=3, quarter=True, amplitude
         clear = clear_of_flat_faces(lifted, b.shape, dim, r, draft, top_body, dp)
         cleared = int(np.sum(~clear))
         water = water[clear]
-    walls = sph.box_walls(lo, hi, dp, dim, layers)
-    wall_ghost = sph.box_wall_ghosts(walls, lo, hi, dim)
-    if quarter:
-        # no walls on the symmetry planes: their images continue the far walls and the floor
-        sel = walls[:, 0] > lo[0]
-        if dim == 3:
-            sel &= walls[:, 1] > 0.0
-        walls, wall_ghost = walls[sel], wall_ghost[sel]
-    c0 = fh.coefsound * math.sqrt(g * depth)
-    # forced_heave.dissipation_coefsound: alpha, delta and the near-axis floor given at another
-    # c0, scaled so that alpha c0 and delta c0 (the [SPH-3] and [SPH-5] terms, about h c0) are
-    # those of that c0 (1 by default); benchmarks/axi_same_dissipation.py: Cd stays, in fewer steps
-    ds = fh.dissipation_scale
-    st = sph.SolverSettings(dim=dim, dp=dp, c0=c0, coefh=coefh, rho0=rho0, gravity=g, axisymmetric=axi,
-                            axi_momentum=fh.axi_momentum,
-                            wall_force=fh.wall_force,
-                            alpha=(fh.alpha if alpha is None else alpha) * ds,
-                            delta=sph.SolverSettings.delta * ds,
-                            axis_alpha=fh.axi_axis_alpha * ds if axi else 0.0,
-                            boundary=fh.boundary if boundary is None else boundary,
-                            lo=tuple(lo), hi=tuple(hi),
-                            symmetry=((0.0 if quarter and not axi else None), (0.0 if quarter and dim == 3 else None)))
+    walls, wall_ghost = _tank_walls(lo, hi, dp, dim, layers, quarter)
+    st = _solver_settings(case, dim, dp, coefh, axi, depth, alpha, boundary, lo, hi, quarter)
     # hydrostatic initial densities measured from the still level z = 0
     ps = sph.assemble([(water, sph.FLUID, -1), (walls, sph.WALL, -1, wall_ghost),
                        (body_pts, sph.MOVING, 0, body_ghost)], dp, dim, rho0, g, st.eos_b, 0.0,

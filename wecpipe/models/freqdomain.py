@@ -336,6 +336,36 @@ def _check_fixed_point(hydro, xi, cf, b_pto, what):
         raise ConvergenceError(f"{lab}: [FD-5] residual {err.ravel()[i]:.2e} > {TOL:g}")
 
 
+def _illinois(h, lo, hi, h_lo, h_hi, active, logu, label):
+    """Illinois regula falsi on h(log u), vectorised, where `active`, over the bracket [lo, hi]
+    with h_lo > 0 > h_hi; returns (log u, iterations). Elsewhere logu is returned as given."""
+    a, b, fa, fb = lo.copy(), hi.copy(), h_lo.copy(), h_hi.copy()
+    side = np.zeros(np.shape(lo), int)
+    it = 0
+    for it in range(1, 300):
+        c = np.where(active, (a * fb - b * fa) / np.where(fb - fa != 0, fb - fa, 1), a)
+        fc = h(c)
+        left = fc * fb > 0        # root between a and c
+        a_new = np.where(left, a, c)
+        fa_new = np.where(left, fa, fc)
+        b_new = np.where(left, c, b)
+        fb_new = np.where(left, fc, fb)
+        # Illinois: halve the stale end's value when the same side is kept twice
+        fa_new = np.where(left & (side == -1), fa_new * 0.5, fa_new)
+        fb_new = np.where(~left & (side == 1), fb_new * 0.5, fb_new)
+        side = np.where(left, -1, 1)
+        a, fa = np.where(active, a_new, a), np.where(active, fa_new, fa)
+        b, fb = np.where(active, b_new, b), np.where(active, fb_new, fb)
+        logu = np.where(active, c, logu)
+        # log-space tolerances: 1e-12 on log|v| is 1e-12 relative on |xi|, well inside the SPEC's 1e-10
+        conv = np.abs(fc) < 1e-12
+        active = active & ~conv & (np.abs(b - a) > 1e-12)
+        if not np.any(active):
+            return logu, it
+    i = int(np.argmax(active.ravel()))
+    raise ConvergenceError(f"{label(i)}: equivalent-damping iteration did not converge")
+
+
 def solve_coulomb(hydro: Hydro, friction) -> FDSolution:
     """Coulomb PTO F = -B_c sign(v) through its equivalent damping [FD-7], with drag.
 
@@ -377,33 +407,7 @@ def solve_coulomb(hydro: Hydro, friction) -> FDSolution:
     h_hi = h(hi)
     logu = np.where(bc == 0, np.log(u_hi), hi)
     active = moving & (bc > 0)
-    # Illinois regula falsi in log u, vectorised, bracket [lo, hi] with h_lo > 0 > h_hi
-    a, b, fa, fb = lo.copy(), hi.copy(), h_lo.copy(), h_hi.copy()
-    side = np.zeros(shape, int)
-    it = 0
-    for it in range(1, 300):
-        c = np.where(active, (a * fb - b * fa) / np.where(fb - fa != 0, fb - fa, 1), a)
-        fc = h(c)
-        left = fc * fb > 0        # root between a and c
-        a_new = np.where(left, a, c)
-        fa_new = np.where(left, fa, fc)
-        b_new = np.where(left, c, b)
-        fb_new = np.where(left, fc, fb)
-        # Illinois: halve the stale end's value when the same side is kept twice
-        fa_new = np.where(left & (side == -1), fa_new * 0.5, fa_new)
-        fb_new = np.where(~left & (side == 1), fb_new * 0.5, fb_new)
-        side = np.where(left, -1, 1)
-        a, fa = np.where(active, a_new, a), np.where(active, fa_new, fa)
-        b, fb = np.where(active, b_new, b), np.where(active, fb_new, fb)
-        logu = np.where(active, c, logu)
-        # log-space tolerances: 1e-12 on log|v| is 1e-12 relative on |xi|, well inside the SPEC's 1e-10
-        conv = np.abs(fc) < 1e-12
-        active = active & ~conv & (np.abs(b - a) > 1e-12)
-        if not np.any(active):
-            break
-    else:
-        i = int(np.argmax(active.ravel()))
-        raise ConvergenceError(f"{label(i)}: equivalent-damping iteration did not converge")
+    logu, it = _illinois(h, lo, hi, h_lo, h_hi, active, logu, label)
     u = np.exp(logu)
     with np.errstate(divide="ignore"):
         b_eq = np.where(moving & (bc > 0), beta / u, np.where(bc == 0, 0.0, np.inf))   # [FD-7]

@@ -58,22 +58,10 @@ def areas(pos, rho, mass, dp):
     return mass / (2.0 * math.pi * np.maximum(pos[:, 0], 1e-300) * rho * dp * dp)
 
 
-def split_merge(pos, vel, rho, mass, kind, dp, limits: RemeshLimits = RemeshLimits()) -> RemeshResult:
-    """Split the fluid rings that grew too large and merge pairs that shrank too small.
-
-    pos, vel: (n, 3) with x the radius and z the height; rho, mass (ring masses), kind: (n,).
-    The output keeps every boundary particle first, in input order, then the fluid rings
-    (kept ones in input order, then daughters, then merged rings).
-    """
-    from scipy.spatial import cKDTree
-    pos, vel = np.asarray(pos, float), np.asarray(vel, float)
-    rho, mass, kind = np.asarray(rho, float), np.asarray(mass, float), np.asarray(kind)
-    fluid = kind == FLUID
-    area = np.where(fluid, areas(pos, rho, mass, dp), 1.0)
-    bound = np.flatnonzero(~fluid)
-    btree = cKDTree(pos[bound][:, [0, 2]]) if len(bound) else None
-
-    # --- split
+def _splits(pos, mass, area, fluid, dp, btree, limits):
+    """The rings to split and their daughters: (daughter positions, masses, source rows, the
+    split flags, how many split). Each splits along z if both daughters clear the walls (and
+    the axis), else along r, else not at all; along r the masses go as the daughters' radii."""
     big = np.flatnonzero(fluid & (area > limits.split_above))
     r, z = pos[big, 0], pos[big, 2]
     off = 0.25 * np.sqrt(area[big]) * dp
@@ -92,13 +80,16 @@ def split_merge(pos, vel, rho, mass, kind, dp, limits: RemeshLimits = RemeshLimi
     d_pos = [pos[sz] - oz[:, None] * ez, pos[sz] + oz[:, None] * ez, pos[sr] - orr[:, None] * er, pos[sr] + orr[:, None] * er]
     rr = pos[sr, 0]
     d_mass = [0.5 * mass[sz], 0.5 * mass[sz], mass[sr] * (rr - orr) / (2 * rr), mass[sr] * (rr + orr) / (2 * rr)]
-    d_src = [sz, sz, sr, sr]
     split = np.zeros(len(pos), bool)
     split[sz] = split[sr] = True
+    return d_pos, d_mass, [sz, sz, sr, sr], split, int(len(sz) + len(sr))
 
-    # --- merge, first the small rings that are each other's nearest small ring, then each small
-    # ring left with its nearest fluid ring of any area (summed area at most merge_max), a
-    # partner claimed twice going to the first claim
+
+def _merge_pairs(pos, area, fluid, split, dp, limits):
+    """The pairs (pa, pb) to merge: first the small rings that are each other's nearest small
+    ring, then each small ring left with its nearest fluid ring of any area (summed area at
+    most merge_max), a partner claimed twice going to the first claim."""
+    from scipy.spatial import cKDTree
     pa = pb = np.zeros(0, int)
     small = np.flatnonzero(fluid & (area < limits.merge_below) & ~split)
     if len(small) >= 2:
@@ -128,6 +119,26 @@ def split_merge(pos, vel, rho, mass, kind, dp, limits: RemeshLimits = RemeshLimi
         claim[i] = True
         ok = one & ~claim[j]
         pa, pb = np.concatenate([pa, i[ok]]), np.concatenate([pb, j[ok]])
+    return pa, pb
+
+
+def split_merge(pos, vel, rho, mass, kind, dp, limits: RemeshLimits = RemeshLimits()) -> RemeshResult:
+    """Split the fluid rings that grew too large and merge pairs that shrank too small.
+
+    pos, vel: (n, 3) with x the radius and z the height; rho, mass (ring masses), kind: (n,).
+    The output keeps every boundary particle first, in input order, then the fluid rings
+    (kept ones in input order, then daughters, then merged rings).
+    """
+    from scipy.spatial import cKDTree
+    pos, vel = np.asarray(pos, float), np.asarray(vel, float)
+    rho, mass, kind = np.asarray(rho, float), np.asarray(mass, float), np.asarray(kind)
+    fluid = kind == FLUID
+    area = np.where(fluid, areas(pos, rho, mass, dp), 1.0)
+    bound = np.flatnonzero(~fluid)
+    btree = cKDTree(pos[bound][:, [0, 2]]) if len(bound) else None
+    d_pos, d_mass, d_src, split, n_split = _splits(pos, mass, area, fluid, dp, btree, limits)
+    pa, pb = _merge_pairs(pos, area, fluid, split, dp, limits)
+    # a merged ring at the pair's centre of mass, with its momentum and summed volume
     ma, mb = mass[pa], mass[pb]
     m = ma + mb
     m_pos = (ma[:, None] * pos[pa] + mb[:, None] * pos[pb]) / m[:, None]
@@ -143,4 +154,4 @@ def split_merge(pos, vel, rho, mass, kind, dp, limits: RemeshLimits = RemeshLimi
     out_rho = np.concatenate([rho[bound], rho[kept]] + [rho[s] for s in d_src] + [m_rho])
     out_mass = np.concatenate([mass[bound], mass[kept]] + d_mass + [m])
     out_kind = np.concatenate([kind[bound], np.full(len(out_pos) - len(bound), FLUID, kind.dtype)])
-    return RemeshResult(out_pos, out_vel, out_rho, out_mass, out_kind, src, int(len(sz) + len(sr)), int(len(pa)))
+    return RemeshResult(out_pos, out_vel, out_rho, out_mass, out_kind, src, n_split, int(len(pa)))

@@ -287,13 +287,91 @@ def run_case(case: SphCase, out: Path, *, progress=None, vtk=True, resume=False)
         return _run_case(case, out, final, progress=progress, vtk=vtk, resume=resume)
 
 
-def _run_case(case, out, final, *, progress, vtk, resume):
-    """run_case's run, with the folder's lock held."""
-    import time
-    import h5py
-    from .. import __version__
-    tmp = out / f".{case.name}.h5.part"
-    copy = out / f".{case.name}.resume.h5"
+class _Gauges:
+    """The gauges' series: kept in memory, sampled together (an interruption never leaves
+    series of unequal length), resumed from a state's series."""
+
+    def __init__(self, case, state):
+        self.case, self.dp, self.dim = case, case.settings.dp, case.settings.dim
+        self.time, self.values = [], {g[0]: [] for g in case.gauges}
+        if state is not None and state["series"]:
+            self.time = list(state["series"].get("time", []))
+            for g in case.gauges:
+                self.values[g[0]] = list(state["series"].get(g[0], []))
+        pressure = [g for g in case.gauges if g[1] == "pressure"]
+        self.p_names = [g[0] for g in pressure]
+        self.px, self.py, self.pz = (np.array([g[2][i] for g in pressure]) for i in range(3))
+
+    def sample(self, s):
+        vals = {}
+        if len(self.px):
+            vals.update(zip(self.p_names, s.probe_pressure(self.px, self.py, self.pz)))
+        el = [g for g in self.case.gauges if g[1] == "elevation"]
+        if el:
+            a = s.arrays()
+            for nm, _, pos in el:
+                vals[nm] = _elevation(a, pos, self.dp, self.dim)
+        self.time.append(s.time)
+        for nm, v in vals.items():
+            self.values[nm].append(v)
+
+    def keep(self, group):
+        """The series so far into `group` (a snapshot's: what a killed run resumes with)."""
+        group.create_dataset("time", data=np.array(self.time))
+        for nm, vals in self.values.items():
+            group.create_dataset(nm, data=np.array(vals))
+
+    def write(self, f):
+        ser = f.create_group("series")
+        ser.create_dataset("time", data=np.array(self.time)).attrs["units"] = "s"
+        for g in self.case.gauges:
+            ds = ser.create_dataset(g[0], data=np.array(self.values[g[0]]))
+            ds.attrs["units"] = "Pa" if g[1] == "pressure" else "m"
+            ds.attrs["position"] = g[2]
+
+
+class _Snapshots:
+    """The snapshots of the run file (and their VTU files and ParaView collection)."""
+
+    def __init__(self, f, out, name, vtk, gauges):
+        self.f, self.out, self.name, self.vtk, self.gauges = f, out, name, vtk, gauges
+        self.group = f.create_group("snapshots")
+        self.count = 0
+        self.pvd = []   # (time, VTU file) of the snapshots, for the ParaView collection
+
+    def vtu_path(self, k):
+        return self.out / "vtk" / f"{self.name}_{k:04d}.vtu"
+
+    def take(self, s):
+        a = s.arrays()
+        vort = s.vorticity()
+        g = self.group.create_group(f"{self.count:05d}")
+        g.attrs["time"] = s.time
+        g.attrs["step"] = s.steps
+        for key in SNAPSHOT_FIELDS:
+            g.create_dataset(key, data=a[key], compression="gzip", compression_opts=1)
+        g.create_dataset("vorticity", data=vort, compression="gzip", compression_opts=1)
+        self.gauges.keep(g.create_group("gauges"))
+        if self.vtk:
+            self.pvd.append((s.time, particles_io.write_vtu(self.vtu_path(self.count), a, vort)))
+            particles_io.write_pvd(self.out / "vtk" / f"{self.name}.pvd", self.pvd)
+        self.count += 1
+        self.f.flush()
+
+    def copy_from(self, src, n):
+        """The first n whole snapshots of an interrupted run's file."""
+        import h5py
+        with h5py.File(src, "r") as old:
+            for k, name in enumerate(sorted(old["snapshots"].keys())[:n]):
+                old.copy(old["snapshots"][name], self.group, name=name)
+                vtu = self.vtu_path(k)
+                if self.vtk and vtu.exists():
+                    self.pvd.append((float(old["snapshots"][name].attrs["time"]), vtu))
+        self.count = n
+
+
+def _start(case, final, tmp, copy, resume):
+    """(the file resumed from or None, its state or None, the particle set, the simulation)."""
     src = None
     if resume:
         src = _resume_source(final, tmp, copy, case)
@@ -305,17 +383,35 @@ def _run_case(case, out, final, *, progress, vtk, resume):
     if state is not None:
         sim.restore(state["x"], state["y"], state["z"], state["vx"], state["vy"], state["vz"], state["rho"],
                     state["time"], state["step"])
+    return src, state, ps, sim
+
+
+def _advance(case, sim, snaps, gauges, next_snap, progress):
+    """Run to the end time, a snapshot at every whole output interval; the error or None."""
+    try:
+        while sim.time < case.end_time - 1e-12:
+            seg_end = min(case.end_time, next_snap)
+            stats = sph.run(sim, seg_end, every=case.gauge_interval, callback=gauges.sample, progress=progress)
+            if stats.interrupted:
+                return "interrupted"
+            if sim.time >= next_snap - 1e-12:
+                snaps.take(sim)
+                next_snap += case.output_interval
+    except RuntimeError as exc:
+        return str(exc)
+    return None
+
+
+def _run_case(case, out, final, *, progress, vtk, resume):
+    """run_case's run, with the folder's lock held."""
+    import time
+    import h5py
+    from .. import __version__
+    tmp = out / f".{case.name}.h5.part"
+    copy = out / f".{case.name}.resume.h5"
+    src, state, ps, sim = _start(case, final, tmp, copy, resume)
     st = case.settings
-    gt, gv = [], {g[0]: [] for g in case.gauges}
-    if state is not None and state["series"]:
-        gt = list(state["series"].get("time", []))
-        for g in case.gauges:
-            gv[g[0]] = list(state["series"].get(g[0], []))
-    g_px = np.array([g[2][0] for g in case.gauges if g[1] == "pressure"])
-    g_py = np.array([g[2][1] for g in case.gauges if g[1] == "pressure"])
-    g_pz = np.array([g[2][2] for g in case.gauges if g[1] == "pressure"])
-    g_pnames = [g[0] for g in case.gauges if g[1] == "pressure"]
-    error = None
+    gauges = _Gauges(case, state)
     t_start = time.time()
     with h5py.File(tmp, "w") as f:
         d = f.create_dataset("case", data=case.text)
@@ -326,87 +422,20 @@ def _run_case(case, out, final, *, progress, vtk, resume):
                         "threads": int(_core.openmp_threads()), "cpus": os.cpu_count() or 1,
                         "particles": ps.n, "fluid_particles": ps.count(0),
                         "dim": st.dim, "dp": st.dp, "h": st.h, "c0": st.c0})
-        snaps = f.create_group("snapshots")
-        k_snap = [0]
-        pvd = []   # (time, VTU file) of the snapshots, for the ParaView collection
-
-        def vtu_path(k):
-            return out / "vtk" / f"{case.name}_{k:04d}.vtu"
-
-        def write_particles(a, vort, t, k):
-            vtu = particles_io.write_vtu(vtu_path(k), a, vort)
-            pvd.append((t, vtu))
-            particles_io.write_pvd(out / "vtk" / f"{case.name}.pvd", pvd)
-
-        def snapshot(s):
-            a = s.arrays()
-            vort = s.vorticity()
-            g = snaps.create_group(f"{k_snap[0]:05d}")
-            g.attrs["time"] = s.time
-            g.attrs["step"] = s.steps
-            for key in SNAPSHOT_FIELDS:
-                g.create_dataset(key, data=a[key], compression="gzip", compression_opts=1)
-            g.create_dataset("vorticity", data=vort, compression="gzip", compression_opts=1)
-            kept = g.create_group("gauges")   # the series so far: what a killed run resumes with
-            kept.create_dataset("time", data=np.array(gt))
-            for nm, vals in gv.items():
-                kept.create_dataset(nm, data=np.array(vals))
-            if vtk:
-                write_particles(a, vort, s.time, k_snap[0])
-            k_snap[0] += 1
-            f.flush()
-
-        def gauges(s):
-            # all values first, then append: an interruption never leaves series of unequal length
-            vals = {}
-            if len(g_px):
-                vals.update(zip(g_pnames, s.probe_pressure(g_px, g_py, g_pz)))
-            el = [g for g in case.gauges if g[1] == "elevation"]
-            if el:
-                a = s.arrays()
-                for nm, _, pos in el:
-                    vals[nm] = _elevation(a, pos, st.dp, st.dim)
-            gt.append(s.time)
-            for nm, v in vals.items():
-                gv[nm].append(v)
-
+        snaps = _Snapshots(f, out, case.name, vtk, gauges)
         if state is None:
-            gauges(sim)     # first, so that the first snapshot's kept series holds the t = 0 sample
-            snapshot(sim)
+            gauges.sample(sim)     # first, so that the first snapshot's kept series holds the t = 0 sample
+            snaps.take(sim)
             next_snap = case.output_interval
-        else:
-            # copy the whole snapshots of the interrupted run, then go on from the last one
-            with h5py.File(src, "r") as old:
-                for k, name in enumerate(sorted(old["snapshots"].keys())[:state["snapshots"]]):
-                    old.copy(old["snapshots"][name], snaps, name=name)
-                    vtu = vtu_path(k)
-                    if vtk and vtu.exists():
-                        pvd.append((float(old["snapshots"][name].attrs["time"]), vtu))
-            k_snap[0] = state["snapshots"]
+        else:   # the whole snapshots of the interrupted run, then on from the last one
+            snaps.copy_from(src, state["snapshots"])
             # snapshots stay on the grid of whole output intervals
             next_snap = (math.floor(state["time"] / case.output_interval + 1e-9) + 1) * case.output_interval
-        stats = None
-        try:
-            while sim.time < case.end_time - 1e-12:
-                seg_end = min(case.end_time, next_snap)
-                stats = sph.run(sim, seg_end, every=case.gauge_interval, callback=gauges, progress=progress)
-                if stats.interrupted:
-                    error = "interrupted"
-                    break
-                if sim.time >= next_snap - 1e-12:
-                    snapshot(sim)
-                    next_snap += case.output_interval
-        except RuntimeError as exc:
-            error = str(exc)
-        ser = f.create_group("series")
-        ser.create_dataset("time", data=np.array(gt)).attrs["units"] = "s"
-        for g in case.gauges:
-            ds = ser.create_dataset(g[0], data=np.array(gv[g[0]]))
-            ds.attrs["units"] = "Pa" if g[1] == "pressure" else "m"
-            ds.attrs["position"] = g[2]
+        error = _advance(case, sim, snaps, gauges, next_snap, progress)
+        gauges.write(f)
         wall = time.time() - t_start
         summary = {"case": case.name, "particles": ps.n, "fluid_particles": ps.count(0), "steps": int(sim.steps),
-                   "time": sim.time, "wall_time_s": wall, "snapshots": k_snap[0],
+                   "time": sim.time, "wall_time_s": wall, "snapshots": snaps.count,
                    "particle_steps_per_s": sim.steps * ps.n / max(wall, 1e-9), "dt_warnings": int(sim.dt_warnings)}
         m.attrs["end"] = time.strftime("%Y-%m-%dT%H:%M:%S")
         m.attrs["wall_time_s"] = wall
