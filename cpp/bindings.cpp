@@ -25,17 +25,12 @@ static py::array_t<double> to_numpy(std::vector<double>&& v) {
     return py::array_t<double>(heap->size(), heap->data(), owner);
 }
 
-PYBIND11_MODULE(_core, m) {
-    m.doc() = "wecpipe C++ core";
+using wec::sph::Params;
+using wec::sph::Simulation;
+using SimClass = py::class_<Simulation>;
 
-    m.def("openmp_threads", []() { return omp_get_max_threads(); },
-          "threads an SPH pass uses (OMP_NUM_THREADS, else the cores)");
-    // per calling thread (OpenMP's nthreads-var): a sweep's worker sets it for the runs it calls
-    m.def("set_openmp_threads", [](int n) {
-        if (n < 1) throw std::invalid_argument("set_openmp_threads: n must be >= 1");
-        omp_set_num_threads(n);
-    }, py::arg("n"), "threads for the SPH passes this thread starts from now on");
-
+// the time-domain body model: the PTO parameters and the Cummins integration
+static void bind_body_models(py::module_& m) {
     py::class_<wec::PtoParams>(m, "PtoParams")
         .def(py::init<>())
         .def_readwrite("damping", &wec::PtoParams::damping)
@@ -74,9 +69,10 @@ PYBIND11_MODULE(_core, m) {
         py::arg("inertia"), py::arg("stiffness"), py::arg("dt"), py::arg("drag_factor"), py::arg("pto"),
         py::arg("z0"), py::arg("v0"), py::arg("excitation"), py::arg("wave_velocity"), py::arg("kernel"),
         "Cummins heave integration (SPEC section 4). Returns dict of z, v, f_pto, f_rad, f_drag arrays.");
+}
 
-    using wec::sph::Simulation;
-    using wec::sph::Params;
+// the SPH parameters (sph/params.hpp)
+static void bind_params(py::module_& m) {
     py::class_<Params>(m, "SphParams")
         .def(py::init<>())
         .def_readwrite("dim", &Params::dim).def_readwrite("dp", &Params::dp).def_readwrite("h", &Params::h)
@@ -108,7 +104,9 @@ PYBIND11_MODULE(_core, m) {
         .def("set_domain", [](Params& p, std::array<double, 3> lo, std::array<double, 3> hi, std::array<bool, 3> per) {
             for (int d = 0; d < 3; ++d) { p.lo[d] = lo[d]; p.hi[d] = hi[d]; p.periodic[d] = per[d]; }
         });
+}
 
+static void bind_kernel(py::module_& m) {
     // kernel evaluated on an array of distances (tests of [SPH-1])
     auto kernel_map = [](Arr r, double h, int dim, bool gradient) {
         wec::sph::Kernel k(h, dim);
@@ -120,8 +118,11 @@ PYBIND11_MODULE(_core, m) {
           "Wendland C2 W(r) [SPH-1]");
     m.def("kernel_f", [kernel_map](Arr r, double h, int dim) { return kernel_map(r, h, dim, true); },
           "F(r) with grad W = r F(r)");
+}
 
-    py::class_<Simulation>(m, "Simulation")
+// a simulation's set-up: particles, bodies, levels, ghosts and a restored state
+static void bind_simulation_setup(SimClass& c) {
+    c
         .def(py::init([](const Params& p, Arr x, Arr y, Arr z, Arr vx, Arr vy, Arr vz, Arr rho, Arr mass, IArr kind,
                          IArr body, int nbodies) {
                  return new Simulation(p, vec(x), vec(y), vec(z), vec(vx), vec(vy), vec(vz), vec(rho), vec(mass),
@@ -184,6 +185,12 @@ PYBIND11_MODULE(_core, m) {
         .def("restore", [](Simulation& s, Arr x, Arr y, Arr z, Arr vx, Arr vy, Arr vz, Arr rho, double t, std::int64_t n) {
             s.restore(vec(x), vec(y), vec(z), vec(vx), vec(vy), vec(vz), vec(rho), t, n);
         }, "continue from a saved state (arrays in particle-id order)")
+        ;
+}
+
+// a simulation's run and what it reports
+static void bind_simulation_run(SimClass& c) {
+    c
         .def("step", &Simulation::step, py::call_guard<py::gil_scoped_release>())
         .def("run_until", &Simulation::run_until, py::arg("t_end"), py::arg("max_steps"),
              py::call_guard<py::gil_scoped_release>())
@@ -234,4 +241,23 @@ PYBIND11_MODULE(_core, m) {
             d["mx"] = arr(b.mx); d["my"] = arr(b.my); d["mz"] = arr(b.mz);
             return d;
         });
+}
+
+PYBIND11_MODULE(_core, m) {
+    m.doc() = "wecpipe C++ core";
+
+    m.def("openmp_threads", []() { return omp_get_max_threads(); },
+          "threads an SPH pass uses (OMP_NUM_THREADS, else the cores)");
+    // per calling thread (OpenMP's nthreads-var): a sweep's worker sets it for the runs it calls
+    m.def("set_openmp_threads", [](int n) {
+        if (n < 1) throw std::invalid_argument("set_openmp_threads: n must be >= 1");
+        omp_set_num_threads(n);
+    }, py::arg("n"), "threads for the SPH passes this thread starts from now on");
+
+    bind_body_models(m);
+    bind_params(m);
+    bind_kernel(m);
+    SimClass sim(m, "Simulation");
+    bind_simulation_setup(sim);
+    bind_simulation_run(sim);
 }

@@ -20,7 +20,6 @@ inline void Interaction::half_pass(const PairConsts& pc, bool reuse, bool store,
     const double axf = pc.axf, w_ring = pc.axi ? 1.0 : 0.0, w_area = pc.axi ? 0.0 : 1.0;
     const double alpha_v = pc.alpha_v, axa = pc.axa;
     const double* xs = x.data();
-    const double* zs = z.data();
     const double* rhos = rho.data();
     const double* pms = pm_;
     const double* irs = inv_rho_.data();
@@ -83,20 +82,28 @@ inline void Interaction::half_pass(const PairConsts& pc, bool reuse, bool store,
             cb[5] -= hoop_pair(axf, ma * sx, dx, dz, fk);   // sx = +-1: exact either way
             cb[6] = std::max(cb[6], vmab);
         }
-        if (big) {
-            // |x| > 0.05: the exact rho^H_ab in place of the series, at both ends (as interact's gather form)
-            for (std::size_t k = 0; k < nfl; ++k) {
-                std::int64_t b;
-                double dx, dy, dz, r2, sx, sy;
-                pair_geometry(xa, ya, za, fe[k], wrap, b, dx, dy, dz, r2, sx, sy);
-                ar += exact_hydrostatic_fix(za, zs[b], r2, hyd, dif, inv_h, fk_c, s2, eta2) * (pms[b] * irs[b]);
-                if (b != a)
-                    hsum[HALF_SUMS * b] += exact_hydrostatic_fix(zs[b], za, r2, hyd, dif, inv_h, fk_c, s2, eta2) * (ma * inv_rhoa);
-            }
-        }
+        if (big) half_exact_hydrostatic(a, fe, nfl, pc, sa, dif, hsum, ar);
         double* ca = hsum + HALF_SUMS * a;
         ca[0] += ar; ca[1] += ax; ca[2] += ay; ca[3] += az; ca[4] += qa; ca[5] += qz;
         ca[6] = std::max(ca[6], vm);
+    }
+}
+
+// |x| > 0.05: the exact rho^H_ab in place of the series for a's half pairs, at both ends (as
+// the gather form), added pair by pair
+inline void Interaction::half_exact_hydrostatic(std::int64_t a, const std::int64_t* fe, std::size_t nfl,
+                                                const PairConsts& pc, const PairScale& sa, double dif, double* hsum,
+                                                double& ar) const {
+    const double xa = x[a], ya = y[a], za = z[a], hyd = pc.hyd;
+    const double ma = pm_[a], inv_rhoa = inv_rho_[a];
+    const double inv_h = sa.inv_h, fk_c = sa.fk_c, s2 = sa.s2, eta2 = sa.eta2;
+    for (std::size_t k = 0; k < nfl; ++k) {
+        std::int64_t b;
+        double dx, dy, dz, r2, sx, sy;
+        pair_geometry(xa, ya, za, fe[k], pc.wrap, b, dx, dy, dz, r2, sx, sy);
+        ar += exact_hydrostatic_fix(za, z[b], r2, hyd, dif, inv_h, fk_c, s2, eta2) * (pm_[b] * inv_rho_[b]);
+        if (b != a)
+            hsum[HALF_SUMS * b] += exact_hydrostatic_fix(z[b], za, r2, hyd, dif, inv_h, fk_c, s2, eta2) * (ma * inv_rhoa);
     }
 }
 

@@ -130,6 +130,10 @@ protected:
     void gather_half_list(std::int64_t a, bool fluid_a, bool store, double cut, double margin, int tid, PairList& fl,
                           PairList& bl);   // in half_pairs.hpp
 
+    // the exact hydrostatic difference for a's half pairs where the series is out of range
+    void half_exact_hydrostatic(std::int64_t a, const std::int64_t* fe, std::size_t nfl, const PairConsts& pc,
+                                const PairScale& sa, double dif, double* hsum, double& ar) const;   // in half_pairs.hpp
+
     // P, 1/rho, P/rho^2 and 1/r per particle, before the pair loops.
     void prepare_pair_inputs() {
         const std::int64_t n = static_cast<std::int64_t>(size());
@@ -346,27 +350,27 @@ protected:
                 }
             }
         };
-        if (hsp) {
-            if (wrap) loop(std::true_type{}, std::true_type{});
-            else loop(std::false_type{}, std::true_type{});
-        } else {
-            if (wrap) loop(std::true_type{}, std::false_type{});
-            else loop(std::false_type{}, std::false_type{});
-        }
-        if (big > 0.0) {
-            // |x| > 0.05 (c0 far below 10 sqrt(g d), or h large): the exact rho^H_ab in place of the series
-            for (std::size_t k = 0; k < nfl; ++k) {
-                std::int64_t b;
-                double dx, dy, dz, r2, sx, sy;
-                pair_geometry(xa, ya, za, fe[k], wrap, b, dx, dy, dz, r2, sx, sy);
-                const PairScale sc = pc.at(ha, b);
-                ar += exact_hydrostatic_fix(za, z[b], r2, hyd, pc.dif_at(sc), sc.inv_h, sc.fk_c, sc.s2, sc.eta2) *
-                      (pm_[b] * inv_rho_[b]);
-            }
-        }
+        if (hsp) { if (wrap) loop(std::true_type{}, std::true_type{}); else loop(std::false_type{}, std::true_type{}); }
+        else { if (wrap) loop(std::true_type{}, std::false_type{}); else loop(std::false_type{}, std::false_type{}); }
+        if (big > 0.0) exact_hydrostatic_sums(a, fe, nfl, pc, ha, ar);
         Sums s;
         s.ar = ar; s.ax = ax; s.ay = ay; s.az = az; s.qa = qa; s.qz = qz; s.vmax = std::max(0.0, vm);
         return s;
+    }
+
+    // |x| > 0.05 (c0 far below 10 sqrt(g d), or h large): the exact rho^H_ab in place of the
+    // series for a's fluid pairs, added to ar pair by pair (the gather form's order)
+    void exact_hydrostatic_sums(std::int64_t a, const std::int64_t* fe, std::size_t nfl, const PairConsts& pc,
+                                double ha, double& ar) const {
+        const double xa = x[a], ya = y[a], za = z[a];
+        for (std::size_t k = 0; k < nfl; ++k) {
+            std::int64_t b;
+            double dx, dy, dz, r2, sx, sy;
+            pair_geometry(xa, ya, za, fe[k], pc.wrap, b, dx, dy, dz, r2, sx, sy);
+            const PairScale sc = pc.at(ha, b);
+            ar += exact_hydrostatic_fix(za, z[b], r2, pc.hyd, pc.dif_at(sc), sc.inv_h, sc.fk_c, sc.s2, sc.eta2) *
+                  (pm_[b] * inv_rho_[b]);
+        }
     }
 
     // a's boundary pairs: continuity, and the area form of [SPH-2] with [SPH-3] (also in the
