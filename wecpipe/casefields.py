@@ -8,6 +8,15 @@ from typing import Any
 from .errors import InputError
 
 
+# the SPH solver's named choices and their codes in the core (wecpipe.sph.settings passes them on):
+# the density diffusion term, [AX-2] for fluid pairs in the axisymmetric mode
+# (Params::axi_momentum) and the mDBC fluid-wall pressure force along the pair line or the
+# wall normal (Params::wall_force)
+DIFFUSION = {"none": 0, "molteni": 1, "fourtakas": 2}
+AXI_MOMENTUM = {"ring": 0, "blend": 1, "area": 2, "ring_uncorrected": 3}
+WALL_FORCE = {"pair": 0, "normal": 1}
+
+
 class CaseError(InputError):
     """A case file (or a command-line override of one) is invalid."""
 

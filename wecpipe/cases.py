@@ -13,8 +13,7 @@ from dataclasses import dataclass, fields, asdict
 from pathlib import Path
 from typing import Any
 
-from . import sph
-from .casefields import CaseError, _Section
+from .casefields import AXI_MOMENTUM, WALL_FORCE, CaseError, _Section
 from .errors import InputError, check_name
 
 
@@ -363,8 +362,8 @@ def _forced_heave(fname, raw, body, waves):
     tank_depth = s.number("tank_depth", 0.0, ge=0, unit="m")
     coefsound = s.number("coefsound", 15.0, ge=5, le=100)
     fh_boundary = s.choice("boundary", "mdbc", ("mdbc", "dbc"))
-    axi_momentum = s.choice("axi_momentum", ForcedHeave.axi_momentum, tuple(sph.AXI_MOMENTUM))
-    wall_force = s.choice("wall_force", ForcedHeave.wall_force, tuple(sph.WALL_FORCE))
+    axi_momentum = s.choice("axi_momentum", ForcedHeave.axi_momentum, tuple(AXI_MOMENTUM))
+    wall_force = s.choice("wall_force", ForcedHeave.wall_force, tuple(WALL_FORCE))
     body_refine = s.integer("body_refine", ForcedHeave.body_refine, ge=1, le=4)
     axi_remesh = s.boolean("axi_remesh", ForcedHeave.axi_remesh)
     axi_axis_alpha = s.number("axi_axis_alpha", ForcedHeave.axi_axis_alpha, ge=0, le=1)

@@ -126,7 +126,7 @@ def run(ds: DecaySetup, t_end, *, progress=None, resume=None, checkpoint=None, c
     def state(s):
         return {**runstate.particle_state(s), "wall_time": wall0 + _time.perf_counter() - t0,
                 "body": fbody.state(s), "series": fbody.series(s, before)}
-    stats = runstate.run_saving(sim, t_end, state, progress=progress, checkpoint=checkpoint,
+    stats = sph.run_saving(sim, t_end, state, progress=progress, checkpoint=checkpoint,
                                 checkpoint_every=checkpoint_every)
     return DecayRun(fbody.series(sim, before), wall0 + _time.perf_counter() - t0, sim.steps, stats.interrupted)
 

@@ -124,24 +124,6 @@ def particle_state(sim):
     return {**{k: np.asarray(arr[k])[order] for k in PARTICLE_FIELDS}, "time": sim.time, "steps": sim.steps}
 
 
-def run_saving(sim, t_end, state, *, progress=None, checkpoint=None, checkpoint_every=600.0, **kw):
-    """sph.run to t_end with checkpoint(state(sim)) about every checkpoint_every seconds of wall
-    time and once more when interrupted; kw go to sph.run (every, callback). Returns its stats."""
-    from .. import sph
-    last = [_time.perf_counter()]
-
-    def monitor(s, rate, eta):
-        if progress:
-            progress(s, rate, eta)
-        if checkpoint is not None and _time.perf_counter() - last[0] >= checkpoint_every:
-            checkpoint(state(s))
-            last[0] = _time.perf_counter()
-    stats = sph.run(sim, t_end, progress=monitor, report_every=min(1.0, checkpoint_every), **kw)
-    if stats.interrupted and checkpoint is not None:
-        checkpoint(state(sim))
-    return stats
-
-
 def write_run(path, case, result, series, units, meta, figure, say, csv_names=None):
     """A finished run's files: PATH (.h5: the case, series with units, /result), the CSV (of the
     series csv_names, equal in length; default all) and the PNG of `figure` beside it, each

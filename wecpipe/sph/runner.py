@@ -55,3 +55,20 @@ def run(sim, t_end, *, every=None, callback=None, progress=None, chunk_steps=50,
     stats.particle_steps_per_s = stats.steps * n / max(stats.wall_time, 1e-12)
     stats.dt_warnings = sim.dt_warnings
     return stats
+
+
+def run_saving(sim, t_end, state, *, progress=None, checkpoint=None, checkpoint_every=600.0, **kw):
+    """sph.run to t_end with checkpoint(state(sim)) about every checkpoint_every seconds of wall
+    time and once more when interrupted; kw go to sph.run (every, callback). Returns its stats."""
+    last = [_time.perf_counter()]
+
+    def monitor(s, rate, eta):
+        if progress:
+            progress(s, rate, eta)
+        if checkpoint is not None and _time.perf_counter() - last[0] >= checkpoint_every:
+            checkpoint(state(s))
+            last[0] = _time.perf_counter()
+    stats = run(sim, t_end, progress=monitor, report_every=min(1.0, checkpoint_every), **kw)
+    if stats.interrupted and checkpoint is not None:
+        checkpoint(state(sim))
+    return stats

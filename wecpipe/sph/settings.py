@@ -7,13 +7,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+# the solver's named choices and their codes in the core live with the case fields that check
+# them (below this package); wecpipe.sph passes them on
+from ..casefields import AXI_MOMENTUM, DIFFUSION, WALL_FORCE
 from .particles import ParticleSet, smoothing_length
 
-DIFFUSION = {"none": 0, "molteni": 1, "fourtakas": 2}
-# [AX-2] for fluid pairs in the axisymmetric mode (Params::axi_momentum in cpp/sph/simulation.hpp)
-AXI_MOMENTUM = {"ring": 0, "blend": 1, "area": 2, "ring_uncorrected": 3}
-# mDBC fluid-wall pressure force: along the wall normal or the pair line (Params::wall_force)
-WALL_FORCE = {"pair": 0, "normal": 1}
 # list_skin = "auto": the range [least, most] of the chosen skin, in units of h
 LIST_SKIN_AUTO = (0.05, 0.3)
 

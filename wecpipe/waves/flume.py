@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .. import sph
 from ..floating import body as fbody
 from ..io import runstate
 from . import absorption, tank, theory
@@ -78,7 +79,7 @@ def run(fl: tank.Flume, t_end, *, floating: FloatingSpec | None = None, progress
         if absorber is not None:
             st.update(absorber=absorber.state(), paddle_offset=np.asarray(offsets))
         return st
-    stats = runstate.run_saving(sim, t_end, state, progress=progress, checkpoint=checkpoint,
+    stats = sph.run_saving(sim, t_end, state, progress=progress, checkpoint=checkpoint,
                                 checkpoint_every=checkpoint_every, every=fl.period / SAMPLES_PER_PERIOD,
                                 callback=gauge)
     return FlumeRun(np.asarray(times), np.asarray(etas).reshape(len(times), len(fl.gauges)),
