@@ -27,17 +27,12 @@ def simulate(case, out, no_vtk, as_json, quiet, resume):
     from ..sph.simulate import load_sph_case, run_case
     c = load_sph_case(case)
 
-    import time as _t
-    t0 = _t.perf_counter()
-
-    def progress(sim, rate, _eta):
-        el = _t.perf_counter() - t0
-        eta = (c.end_time - sim.time) * el / max(sim.time, 1e-12)
-        click.echo(f"\r  t = {sim.time:.4f} / {c.end_time:g} s, {rate:.0f} steps/s, ETA {eta:.0f} s   ",
-                   err=True, nl=False)
-    path, summary = run_case(c, out, progress=None if quiet else progress, vtk=not no_vtk, resume=resume)
-    if not quiet:
-        click.echo("", err=True)
+    from ..io.progress import RunProgress
+    bar = RunProgress(c.end_time, label=c.name)
+    try:
+        path, summary = run_case(c, out, progress=None if quiet else bar, vtk=not no_vtk, resume=resume)
+    finally:
+        bar.finish()
     _say(f"wrote {path}", as_json)
     if not no_vtk:
         _say(f"wrote {out / 'vtk'}/{c.name}_*.vtu and {out / 'vtk' / (c.name + '.pvd')}", as_json)
@@ -93,12 +88,13 @@ def simulate(case, out, no_vtk, as_json, quiet, resume):
 @click.option("--checkpoint-every", type=float, default=None, metavar="SECONDS",
               help="Wall time between checkpoints of a run in progress, with --out (default 600: a crash "
                    "loses at most ten minutes; shorter on a machine that may be stopped without warning).")
+@click.option("-q", "--quiet", is_flag=True, help="No progress display.")
 @sweep_options
 @bem_option
 @output_options
 def forced_heave(case, amplitude, period, dp, d_over_dp, alpha, inviscid, b33_source, n_periods, boundary, body_refine, remesh, refine,
                  quarter,
-                 dim, axisymmetric, dp_sweep, d_over_dp_sweep, amplitudes, forcing_periods, checkpoint_every, workers,
+                 dim, axisymmetric, dp_sweep, d_over_dp_sweep, amplitudes, forcing_periods, checkpoint_every, quiet, workers,
                  scheduler, bem_file, out, as_json, verbose):
     """SPH forced-heave test: added mass A33, radiation damping B33 and drag coefficient Cd
     from the Fourier analysis of the fluid force (docs/method.md section 6), with per-period spread.
@@ -116,7 +112,8 @@ def forced_heave(case, amplitude, period, dp, d_over_dp, alpha, inviscid, b33_so
                   body_refine=body_refine, remesh=remesh, quarter=quarter, dim=dim, dp_sweep=dp_sweep,
                   d_over_dp_sweep=d_over_dp_sweep, amplitudes=amplitudes, forcing_periods=forcing_periods,
                   checkpoint_every=checkpoint_every, bem_file=bem_file, out=out,
-                  as_json=as_json, verbose=verbose, sweep=sweep_settings(workers, scheduler), refine=refine)
+                  as_json=as_json, verbose=verbose, sweep=sweep_settings(workers, scheduler), refine=refine,
+                  quiet=quiet)
 
 
 def body_options(prefix, per, mass_default):

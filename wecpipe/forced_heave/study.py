@@ -48,8 +48,6 @@ def one_run(case, fs, alpha, periods, out, tag, as_json, verbose, checkpoint_eve
         if cached is not None:
             echo(f"  {tag}: finished run found in {path}, not repeated", as_json)
             return cached, None, path
-    import time as _t
-    t0 = _t.perf_counter()
     t_end = periods * 2 * math.pi / fs.omega
 
     ckpt = store.checkpoint_path(path) if path is not None else None
@@ -62,12 +60,9 @@ def one_run(case, fs, alpha, periods, out, tag, as_json, verbose, checkpoint_eve
              "settings changed); this run starts from t = 0 and its checkpoints replace that one", as_json)
     t_start = resume["time"] if resume is not None else 0.0   # the ETA counts from here
 
-    def progress(sim, rate, _eta):
-        el = _t.perf_counter() - t0
-        eta = (t_end - sim.time) * el / max(sim.time - t_start, 1e-12)
-        click.echo(f"\r  {tag}: t = {sim.time:.3f} / {t_end:.3f} s, {rate:.0f} steps/s, ETA {eta:.0f} s   ",
-                   err=True, nl=False)
-    live_progress = progress if live else None
+    from ..io.progress import RunProgress
+    bar = RunProgress(t_end, t_start, label=tag)
+    live_progress = bar if live else None
     if path is not None:   # its progress beside the result, for `wecpipe status`
         from ..io import records as run_store
         inputs = {"case": case.name, "dim": fs.dim_label, "dp": fs.dp, "d_over_dp": case.body.diameter / fs.dp,
@@ -79,13 +74,13 @@ def one_run(case, fs, alpha, periods, out, tag, as_json, verbose, checkpoint_eve
         r = experiment.run(fs_run, periods, progress=live_progress, resume=resume, checkpoint=saver,
                            checkpoint_every=store.CHECKPOINT_EVERY if checkpoint_every is None else checkpoint_every)
     except RuntimeError as exc:
-        click.echo("", err=True)
+        bar.finish()
         kept = f"; the last checkpoint stays in {ckpt}" if ckpt is not None and ckpt.exists() else ""
         if path is not None:
             run_store.mark_failed(path, exc, inputs)
         raise SimulationError(f"{tag}: {exc}; no result was written for this run{kept}"
                               + (" (earlier runs of a sweep stay)" if out else "")) from None
-    click.echo("", err=True)
+    bar.finish()
     if r.interrupted:
         if ckpt is not None:
             echo(f"  {tag}: stopped at t = {r.time[-1] if len(r.time) else 0.0:.4g} s; the state is saved in {ckpt} "
@@ -248,7 +243,7 @@ def _point_task(case_path, setup_kw, run_kw):
     """One point of a sweep on a Dask worker: the case read and the point set up there (the same
     deterministic set-up as here), then run as _run_point, without the live progress line."""
     case = load_case(case_path)
-    return _run_point(case, refined.setup(case, **setup_kw), live=False, **run_kw)
+    return _run_point(case, refined.setup(case, **setup_kw), **{**run_kw, "live": False})
 
 
 def _run_all(case_path, case, setups, run_kw, sweep):
@@ -284,7 +279,8 @@ def _running(out):
 
 def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33_source, n_periods, boundary,
             body_refine=None, remesh=None, checkpoint_every=None, amplitudes=None, forcing_periods=None,
-            quarter, dim, dp_sweep, d_over_dp_sweep, bem_file, out, as_json, verbose, sweep=None, refine=None):
+            quarter, dim, dp_sweep, d_over_dp_sweep, bem_file, out, as_json, verbose, sweep=None, refine=None,
+            quiet=False):
     case = load_case(case_path)
     # two levels: --refine / --no-refine, else the case's [refinement] (its settings either way)
     refinement = case.refinement if refine is None else ((case.refinement or Refinement()) if refine else None)
@@ -320,7 +316,8 @@ def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33
                 setups.append((kw, refined.setup(case, **kw)))
     bem_at = _bem_at(case, [fs for _, fs in setups], dim, bem_file, needed=b33_source == "bem" and not inviscid)
     run_kw = dict(visc_alpha=visc_alpha, b33_source=b33_source, bem_at=bem_at, periods=periods,
-                  n_analysis=n_analysis, out=out, as_json=as_json, verbose=verbose, checkpoint_every=checkpoint_every)
+                  n_analysis=n_analysis, out=out, as_json=as_json, verbose=verbose, checkpoint_every=checkpoint_every,
+                  live=not quiet)
     from ..runs import SweepSettings
     rows, failed = _run_all(case_path, case, setups, run_kw, sweep or SweepSettings())
     if not rows:

@@ -7,10 +7,6 @@ were written.
 """
 from __future__ import annotations
 
-import sys
-import time as _time
-
-import click
 import numpy as np
 
 from . import atomic_path
@@ -67,19 +63,6 @@ def load(path, key, n=None):
     return st
 
 
-def progress_line(t_end, t_start=0.0):
-    """A progress callback for sph.run: simulated time, steps/s and the ETA from the simulated
-    rate since t_start, on stderr; redrawn in place on a terminal, one line each otherwise."""
-    t0, tty = _time.perf_counter(), sys.stderr.isatty()
-
-    def progress(sim, rate, _eta):
-        eta = (t_end - sim.time) * (_time.perf_counter() - t0) / max(sim.time - t_start, 1e-12)
-        line = f"  t = {sim.time:.3f} / {t_end:.3f} s, {rate:.0f} steps/s, ETA {eta:.0f} s"
-        click.echo(f"\r{line}   " if tty else line, err=True, nl=not tty)
-    progress.finish = lambda: click.echo("", err=True) if tty else None
-    return progress
-
-
 def checkpointed(run, *, path, key, n, t_end, every, quiet, say, what):
     """Run `run(progress=, resume=, checkpoint=, checkpoint_every=)` (a run function of the
     floating-body or wave modules) with its checkpoint beside the result file `path` (None: no
@@ -91,7 +74,8 @@ def checkpointed(run, *, path, key, n, t_end, every, quiet, say, what):
     resume = load(ckpt, key, n)
     if resume is not None:
         say(f"  continuing from the checkpoint at t = {resume['time']:.4g} s ({ckpt})")
-    progress = progress_line(t_end, resume["time"] if resume is not None else 0.0)
+    from .progress import RunProgress
+    progress = RunProgress(t_end, resume["time"] if resume is not None else 0.0)
     saver = (lambda st: save(ckpt, key, st)) if ckpt is not None else None
     monitor = None if quiet else progress
     if path is not None:   # its progress beside the result, for `wecpipe status`
@@ -100,12 +84,12 @@ def checkpointed(run, *, path, key, n, t_end, every, quiet, say, what):
     try:
         r = run(progress=monitor, resume=resume, checkpoint=saver, checkpoint_every=every)
     except RuntimeError as exc:
+        progress.finish()
         kept = f"; the last checkpoint stays in {ckpt}" if ckpt is not None and ckpt.exists() else ""
         if path is not None:
             store.mark_failed(path, exc, {"what": what})
         raise SimulationError(f"{what}: {exc}; no result was written{kept}") from None
-    if not quiet:
-        progress.finish()
+    progress.finish()
     if r.interrupted:
         if ckpt is not None:
             say(f"  stopped; the state is saved in {ckpt} and the same command continues from it")
