@@ -257,8 +257,7 @@ def test_body_refine_option_runs_and_names_its_files(tmp_path):
 
 def test_run_key_follows_the_body_lattice_the_run_uses():
     # a run's key hashes the case with the body lattice the run uses, whether it came from the
-    # case file or from --body-refine: at dp (K = 1) body_refine drops out of the hash, so a run
-    # stored before the option existed (and its checkpoint) keeps its key
+    # case file or from --body-refine: the same run either way, another run at another lattice
     from wecpipe.forced_heave.store import run_key as _run_key
     text = SECTION.format(period=0.8, periods=3, analysis=2, tank=0.75, damp=0.35)
     plain, at_dp = parse_case(text, "s.toml"), parse_case(text + "body_refine = 1\n", "s.toml")
@@ -271,12 +270,13 @@ def test_run_key_follows_the_body_lattice_the_run_uses():
 
 def test_a_set_up_that_leaves_out_a_fluid_row_has_its_own_run_key(tmp_path):
     # cylinder2 axisymmetric at D/dp = 15 leaves out the 14 fluid points on its side (body at
-    # dp/2, tests/test_axisymmetric.py): the key adds that number, so a stored run or checkpoint
-    # of the earlier set-up (the same case, 14 particles more) is not taken for it, while a
-    # set-up that leaves nothing out (D/dp = 30, the 3D default run) keeps its key. A checkpoint
-    # under the right key but of another particle count is not resumed either.
+    # dp/2, tests/test_axisymmetric.py): the key names that number, so a stored run or
+    # checkpoint of a set-up without it (the same case, 14 particles more) is not taken for it.
+    # The key is the versioned hash of the named inputs, and a new KEY_VERSION gives another key.
+    # A checkpoint under the right key but of another particle count is not resumed either.
     from pathlib import Path
     from wecpipe.cases import load_case
+    from wecpipe.forced_heave import store
     from wecpipe.forced_heave.store import load_checkpoint as _load_checkpoint, run_key as _run_key, save_checkpoint as _save_checkpoint
     case = load_case(Path(__file__).resolve().parents[1] / "cases" / "cylinder2.toml")
     fs = forced.setup(case, d_over_dp=15, dim="axi")
@@ -285,11 +285,15 @@ def test_a_set_up_that_leaves_out_a_fluid_row_has_its_own_run_key(tmp_path):
     assert _run_key(case, fs, 0.01, 3) != _run_key(case, earlier, 0.01, 3)
     aligned = forced.setup(case, d_over_dp=30, dim="axi")
     assert aligned.cleared == 0
-    payload = json.dumps({"case": case.hash, "dim": "axi", "dp": aligned.dp, "quarter": True, "omega": aligned.omega,
-                          "a": aligned.amplitude, "alpha": 0.01, "periods": 3, "boundary": aligned.settings.boundary},
-                         sort_keys=True)
+    payload = json.dumps({"v": store.KEY_VERSION, "case": case.hash, "dim": "axi", "dp": aligned.dp, "quarter": True,
+                          "omega": aligned.omega, "a": aligned.amplitude, "alpha": 0.01, "periods": 3,
+                          "boundary": aligned.settings.boundary, "cleared": 0, "axis_alpha": aligned.settings.axis_alpha,
+                          "refinement": None}, sort_keys=True)
     import hashlib
     assert _run_key(case, aligned, 0.01, 3) == hashlib.sha256(payload.encode()).hexdigest()[:16]
+    import unittest.mock
+    with unittest.mock.patch.object(store, "KEY_VERSION", store.KEY_VERSION + 1):
+        assert _run_key(case, aligned, 0.01, 3) != hashlib.sha256(payload.encode()).hexdigest()[:16]
     n = fs.particles.n
     state = {k: np.zeros(n + 14) for k in forced.STATE_FIELDS}
     state.update(time=0.5, steps=10, wall_time=1.0, area_range=(1.0, 1.0), force_time=np.zeros(3), force=np.zeros(3))
@@ -370,8 +374,8 @@ def test_dissipation_coefsound_keeps_the_h_c0_terms_at_a_lower_sound_speed(tmp_p
     # near-axis floor are scaled by 15/10, so alpha c0 and delta c0 are those of coefsound 15
     # while dt ~ h / c0 grows by 1.5 (benchmarks/axi_same_dissipation.py: cylinder2's Cd at
     # D/dp 30 stays within 0.01). The products are exact up to round-off (1e-12). Left out (0)
-    # the settings are bitwise those of before the field existed, and so is the case hash, so
-    # stored runs and checkpoints keep their keys.
+    # the settings are bitwise those of before the field existed, and the case hash is that of
+    # the field at its default.
     from wecpipe.forced_heave import experiment
     text = SECTION.format(period=0.8, periods=2, analysis=1, tank=0.75, damp=0.35)
     plain, scaled = parse_case(text, "s.toml"), parse_case(text + "dissipation_coefsound = 15\n", "s.toml")

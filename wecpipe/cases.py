@@ -114,16 +114,6 @@ class Pto:
     n: int
 
 
-_ADDED_FIELDS = {("forced_heave", "wall_force"): "pair", ("forced_heave", "body_refine"): 1,
-                 ("forced_heave", "axi_remesh"): False,
-                 # the near-axis viscosity floor changes no run whose alpha is at least it (every
-                 # viscous run at the default); forced_heave.store.run_key marks the runs it does change
-                 ("forced_heave", "axi_axis_alpha"): 0.01,
-                 ("forced_heave", "dissipation_coefsound"): 0.0,
-                 ("waves", "sph_coefh"): 2.0, ("waves", "sph_alpha"): 0.0,
-                 ("waves", "absorption"): False}   # see Case.hash; the waves run key carries absorption
-
-
 @dataclass(frozen=True)
 class ForcedHeave:
     """Forced-heave test (SPEC section 6).
@@ -223,11 +213,6 @@ class Case:
         d = {f.name: asdict(getattr(self, f.name)) for f in fields(self)
              if f.name not in ("name", "path", "text", "drag", "refinement")}
         # drag: read by the models only, never cached; refinement: the run keys carry the levels a run used
-        # fields added later, at the value that gives the behaviour from before they existed,
-        # stay out: stored runs and checkpoints of unchanged cases keep their keys
-        for (table, key), value in _ADDED_FIELDS.items():
-            if d[table].get(key) == value:
-                del d[table][key]
         del d["forced_heave"]["dim"]   # the geometry to run, not physics: the run keys carry it
         return hashlib.sha256(repr(sorted(d.items())).encode()).hexdigest()[:16]
 

@@ -21,7 +21,7 @@ from ..forced_heave.output import echo
 from . import body as fbody
 from . import decay
 
-KEY_VERSION = 1   # bump when a change alters the results of the same inputs
+KEY_VERSION = 2   # bump when a change alters the results of the same inputs (2: the case hash over all its fields)
 CHECKPOINT_EVERY = 600.0
 
 

@@ -22,6 +22,10 @@ def applied_alpha(case, alpha):
     return alpha * case.forced_heave.dissipation_scale
 
 
+# 1: the keys before versioning; 2: every field named (the case hash over all of its fields)
+KEY_VERSION = 2
+
+
 def checkpoint_path(path):
     """The checkpoint file of the run file `path`."""
     return path.with_name(f".{path.stem}.checkpoint.h5")
@@ -69,25 +73,19 @@ def load_checkpoint(path, key, n=None):
 
 
 def run_key(case, fs, alpha, periods):
-    # the case hash covers the case's settings (forced_heave.wall_force among them), with the
-    # body lattice the run uses (--body-refine or the case's): at dp it drops out of the hash,
-    # so runs from before body_refine keep their keys. A set-up that leaves out fluid rows on a
-    # flat face (geometry.clear_of_flat_faces, added later) adds their number, so a stored run or
-    # checkpoint of the earlier set-up is not taken for it; every other key stays as it was.
-    # (and, the same way, the ring splitting and merging it uses: off drops out of the hash)
+    """A run's key: a versioned hash of every input that changes its result. The case hash
+    covers the case's physics, with the body lattice and ring remeshing the run uses (the
+    option's or the case's); the set-up's own choices (fluid left out on a flat face, the
+    near-axis floor, two levels) are named. KEY_VERSION goes up when a change of the code alters
+    the result of the same inputs."""
     ran = dataclasses.replace(case, forced_heave=dataclasses.replace(case.forced_heave, body_refine=fs.body_refine,
                                                                      axi_remesh=fs.remesh))
-    fields = {"case": ran.hash, "dim": fs.dim_label, "dp": fs.dp, "quarter": fs.quarter,
+    r = fs.refinement
+    fields = {"v": KEY_VERSION, "case": ran.hash, "dim": fs.dim_label, "dp": fs.dp, "quarter": fs.quarter,
               "omega": fs.omega, "a": fs.amplitude, "alpha": alpha, "periods": periods,
-              "boundary": fs.settings.boundary}
-    if fs.cleared:
-        fields["cleared"] = fs.cleared
-    if fs.refinement:   # two levels: the coarse spacing, the box and the coupling's settings
-        r = fs.refinement
-        fields["refinement"] = {k: r[k] for k in ("dp_coarse", "box_lo", "box_hi", "shift", "velocity")}
-    if fs.axisymmetric and applied_alpha(case, alpha) < fs.settings.axis_alpha:
-        # the near-axis viscosity floor acts (the inviscid run): not the run of earlier versions
-        fields["axis_alpha"] = fs.settings.axis_alpha
+              "boundary": fs.settings.boundary, "cleared": fs.cleared,
+              "axis_alpha": fs.settings.axis_alpha if fs.axisymmetric else 0.0,
+              "refinement": {k: r[k] for k in ("dp_coarse", "box_lo", "box_hi", "shift", "velocity")} if r else None}
     payload = json.dumps(fields, sort_keys=True)
     return hashlib.sha256(payload.encode()).hexdigest()[:16]
 

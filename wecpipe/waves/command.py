@@ -22,8 +22,8 @@ from ..forced_heave.output import echo
 from ..floating import body as fbody
 from . import flume, response, tank
 
-KEY_VERSION = 4   # 2: the tank's own smoothing length and artificial viscosity; 3: x_body on the lattice;
-                  # 4: active absorption at the paddle
+KEY_VERSION = 5   # 2: the tank's own smoothing length and artificial viscosity; 3: x_body on the lattice;
+                  # 4: active absorption at the paddle; 5: the case hash over all of its fields
 CHECKPOINT_EVERY = 600.0
 
 
