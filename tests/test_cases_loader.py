@@ -42,7 +42,7 @@ def test_minimal_case_defaults():
 
 
 @pytest.mark.parametrize("text,match", [
-    ('[body]\nshape = "cylinder"\ndiameter = -0.3\ndraft = 0.28\n', r"x.toml: body.diameter = -0.3: must be > 0 \[m\]"),
+    ('[body]\nshape = "cylinder"\ndiameter = -0.3\ndraft = 0.28\n', r"x.toml: body.diameter = -0.3: must be >= 0.001 \[m\]"),
     ('[body]\nshape = "cone"\ndiameter = 0.3\n', r'body.shape = .cone.: must be one of "cylinder", "sphere"'),
     ('[body]\nshape = "cylinder"\ndiameter = 0.3\n', r"body.draft is missing"),
     ('[body]\nshape = "cylinder"\ndiameter = "big"\ndraft = 0.2\n', r"body.diameter = 'big': must be a number"),

@@ -115,7 +115,7 @@ def test_timeseries_writes_files(case_file, tmp_path):
     # the case's pto.damping (35 N s/m of a linear PTO) is not taken for a Coulomb force
     (["timeseries", "{case}", "--pto", "coulomb"], "give --b-pto (the Coulomb force [N]); the case's pto.damping = 35"),
     (["rao", "{case}", "--periods", "0.1:9:5"], "outside the BEM band"),
-    (["rao", "{bad}"], "body.diameter = -0.3: must be > 0"),
+    (["rao", "{bad}"], "body.diameter = -0.3: must be >= 0.001"),
     (["rao", "/no/such.toml"], "no such case file"),
     (["power-sweep", "{case}", "--method", "cfd"], "--method = 'cfd'"),
 ])

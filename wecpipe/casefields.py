@@ -17,6 +17,25 @@ AXI_MOMENTUM = {"ring": 0, "blend": 1, "area": 2, "ring_uncorrected": 3}
 WALL_FORCE = {"pair": 0, "normal": 1}
 
 
+def finite_number(x) -> bool:
+    """A TOML number (not a boolean) that is a finite float: not nan or inf, nor an integer
+    beyond the floats' range."""
+    if isinstance(x, bool) or not isinstance(x, (int, float)):
+        return False
+    try:
+        return math.isfinite(float(x))
+    except OverflowError:
+        return False
+
+
+def table_list(fname, raw, key):
+    """The array of tables [[key]] of a parsed file (empty when absent), or a one-line error."""
+    items = raw.get(key, [])
+    if not isinstance(items, list):
+        raise CaseError(f"{fname}: {key} = {items!r}: must be an array of tables, written [[{key}]]")
+    return items
+
+
 class CaseError(InputError):
     """A case file (or a command-line override of one) is invalid."""
 
@@ -51,7 +70,10 @@ class _Section:
         if isinstance(v, bool) or not isinstance(v, (int, float)):
             allowed = "a number" + (' or "inf"' if allow_inf else "")
             raise self._err(key, v, f"must be {allowed}" + (f" [{unit}]" if unit else ""))
-        v = float(v)
+        try:
+            v = float(v)
+        except OverflowError:   # an integer beyond the floats' range
+            raise self._err(key, f"an integer of about {int(v.bit_length() * 0.30103) + 1} digits", "must be finite") from None
         if math.isnan(v) or (math.isinf(v) and not allow_inf):
             raise self._err(key, v, "must be finite")
         u = f" [{unit}]" if unit else ""

@@ -229,7 +229,7 @@ def _water(fname, raw):
     """[water]: depth, density, gravity."""
     s = _Section(fname, "water", raw.get("water"))
     water = Water(
-        depth=s.number("depth", math.inf, gt=0, unit="m", allow_inf=True),
+        depth=s.number("depth", math.inf, gt=0, le=1e4, unit="m", allow_inf=True),
         # physical ranges: any liquid (fresh water 1000, sea water 1025, mercury 13,600) and any
         # gravity a body floats in (the Moon 1.6 to a large planet's 30); outside them the
         # solvers overflow (gravity = 1e300 gave an all-NaN BEM)
@@ -246,11 +246,11 @@ def _body(fname, raw, water):
         raise CaseError(f"{fname}: [body] is missing: shape and diameter are required")
     s = _Section(fname, "body", raw.get("body"))
     shape = s.choice("shape", None, ("cylinder", "sphere"))
-    diameter = s.number("diameter", gt=0, unit="m", required=True)
+    diameter = s.number("diameter", ge=1e-3, le=1e3, unit="m", required=True)
     if shape == "cylinder":
-        draft = s.number("draft", gt=0, unit="m", required=True)
+        draft = s.number("draft", ge=1e-3, le=1e3, unit="m", required=True)
     else:
-        draft = s.number("draft", 0.5 * diameter, gt=0, unit="m")
+        draft = s.number("draft", 0.5 * diameter, ge=1e-3, le=1e3, unit="m")
         if abs(draft - 0.5 * diameter) > 1e-12 * diameter:
             raise s._err("draft", draft, f"a sphere has its centre at still water: draft must equal "
                                          f"diameter/2 = {0.5 * diameter:g} [m]")
@@ -259,7 +259,7 @@ def _body(fname, raw, water):
     volume = (math.pi * diameter ** 2 / 4 * draft if shape == "cylinder"
               else 2.0 / 3.0 * math.pi * (diameter / 2) ** 3)
     displaced = water.density * volume
-    mass = s.number("mass", displaced, gt=0, unit="kg")
+    mass = s.number("mass", displaced, gt=0, le=1e12, unit="kg")
     cd = s.number("drag_coefficient", 0.0, ge=0, le=20)
     s.finish()
     body = Body(shape, diameter, draft, mass, cd)
@@ -272,9 +272,9 @@ def _bem(fname, raw, water, body):
     # [0.02, 4] covers heave resonance and the tail of B33 (needed for K(t)).
     r, draft = 0.5 * body.diameter, body.draft
     s = _Section(fname, "bem", raw.get("bem"))
-    panel = s.number("panel_size", min(r / 6.0, draft / 4.0), gt=0, unit="m")
-    w_min = s.number("omega_min", math.sqrt(0.02 * water.gravity / r), gt=0, unit="rad/s")
-    w_max = s.number("omega_max", math.sqrt(4.0 * water.gravity / r), gt=0, unit="rad/s")
+    panel = s.number("panel_size", min(r / 6.0, draft / 4.0), ge=1e-4, unit="m")
+    w_min = s.number("omega_min", math.sqrt(0.02 * water.gravity / r), gt=0, le=1e3, unit="rad/s")
+    w_max = s.number("omega_max", math.sqrt(4.0 * water.gravity / r), gt=0, le=1e3, unit="rad/s")
     if w_max <= w_min:
         raise s._err("omega_max", w_max, f"must be > bem.omega_min = {w_min:g} [rad/s]")
     n_omega = s.integer("n_omega", 40, ge=2, le=2000)
@@ -291,10 +291,10 @@ def _waves(fname, raw, body, bem):
     """[waves]: the regular wave, the RAO's periods, the SPH tank's numerics."""
     s = _Section(fname, "waves", raw.get("waves"))
     t_lo, t_hi = 2 * math.pi / bem.omega_max, 2 * math.pi / bem.omega_min
-    height = s.number("height", 0.1 * body.diameter, gt=0, unit="m")
-    period = s.number("period", math.sqrt(t_lo * t_hi), gt=0, unit="s")
-    rs = s.number("rao_period_start", t_lo * 1.0001, gt=0, unit="s")
-    re_ = s.number("rao_period_stop", t_hi * 0.9999, gt=0, unit="s")
+    height = s.number("height", 0.1 * body.diameter, gt=0, le=100, unit="m")
+    period = s.number("period", math.sqrt(t_lo * t_hi), gt=0, le=1e3, unit="s")
+    rs = s.number("rao_period_start", t_lo * 1.0001, gt=0, le=1e3, unit="s")
+    re_ = s.number("rao_period_stop", t_hi * 0.9999, gt=0, le=1e3, unit="s")
     if re_ <= rs:
         raise s._err("rao_period_stop", re_, f"must be > waves.rao_period_start = {rs:g} [s]")
     rn = s.integer("rao_n", 60, ge=2, le=100000)
@@ -311,14 +311,14 @@ def _pto(fname, raw, water, body, waves):
     """[pto]: the PTO and the ranges of the power sweeps."""
     s = _Section(fname, "pto", raw.get("pto"))
     kind = s.choice("kind", "linear", ("linear", "coulomb"))
-    damping = s.number("damping", 0.0, ge=0, unit="N s/m")
+    damping = s.number("damping", 0.0, ge=0, le=1e12, unit="N s/m")
     k33 = water.density * water.gravity * math.pi * body.diameter ** 2 / 4
     b_scale = 2.0 * math.sqrt(k33 * 2 * body.mass)   # critical damping of m + A ~ 2m
-    ls = s.number("linear_start", 0.0, ge=0, unit="N s/m")
-    le_ = s.number("linear_stop", 2.0 * b_scale, gt=0, unit="N s/m")
+    ls = s.number("linear_start", 0.0, ge=0, le=1e12, unit="N s/m")
+    le_ = s.number("linear_stop", 2.0 * b_scale, gt=0, le=1e12, unit="N s/m")
     f_scale = k33 * waves.height / 2
-    cs = s.number("coulomb_start", 0.0, ge=0, unit="N")
-    ce = s.number("coulomb_stop", f_scale, gt=0, unit="N")
+    cs = s.number("coulomb_start", 0.0, ge=0, le=1e12, unit="N")
+    ce = s.number("coulomb_stop", f_scale, gt=0, le=1e12, unit="N")
     n = s.integer("n", 201, ge=2, le=100000)
     s.finish()
     if le_ <= ls:
@@ -334,8 +334,8 @@ def _forced_heave(fname, raw, body, waves):
     s = _Section(fname, "forced_heave", raw.get("forced_heave"))
     draft, shape = body.draft, body.shape
     fa = s.number("amplitude", 0.25 * draft, gt=0, unit="m")
-    fp = s.number("period", waves.period, gt=0, unit="s")
-    dodp = s.number("d_over_dp", 20.0, gt=0)
+    fp = s.number("period", waves.period, gt=0, le=1e3, unit="s")
+    dodp = s.number("d_over_dp", 20.0, gt=0, le=1e4)
     alpha = s.number("alpha", 0.01, ge=0, le=1)
     fperiods = s.integer("periods", 6, ge=2, le=1000)
     aperiods = s.integer("analysis_periods", 3, ge=1, le=1000)
@@ -344,7 +344,7 @@ def _forced_heave(fname, raw, body, waves):
     # moved it from 1.4 to 0.93 by the fifth period (docs/validation.md, 'Tank size')
     tank_wl = s.number("tank_wavelengths", ForcedHeave.tank_wavelengths, gt=0, le=20)
     damp_wl = s.number("damping_wavelengths", ForcedHeave.damping_wavelengths, gt=0, le=20)
-    tank_depth = s.number("tank_depth", 0.0, ge=0, unit="m")
+    tank_depth = s.number("tank_depth", 0.0, ge=0, le=1e4, unit="m")
     coefsound = s.number("coefsound", 15.0, ge=5, le=100)
     fh_boundary = s.choice("boundary", "mdbc", ("mdbc", "dbc"))
     axi_momentum = s.choice("axi_momentum", ForcedHeave.axi_momentum, tuple(AXI_MOMENTUM))
@@ -394,7 +394,7 @@ def _time_domain(fname, raw, water, body):
     spp = s.integer("steps_per_period", 200, ge=20, le=100000)
     tper = s.integer("periods", 40, ge=3, le=100000)
     rper = s.integer("ramp_periods", 5, ge=0, le=100000)
-    kdur = s.number("kernel_duration", 0.0, ge=0, unit="s")
+    kdur = s.number("kernel_duration", 0.0, ge=0, le=1e5, unit="s")
     s.finish()
     if rper + 2 >= tper:
         raise CaseError(f"{fname}: time_domain.periods = {tper}: must exceed time_domain.ramp_periods + 2 = {rper + 2}")

@@ -24,7 +24,7 @@ import numpy as np
 from .. import _core, sph
 from ..io import particles as particles_io
 from ..io import runstate
-from ..casefields import CaseError, _Section
+from ..casefields import CaseError, _Section, finite_number, table_list
 from ..errors import check_name
 
 
@@ -64,8 +64,8 @@ def _box(fname, prefix, i, item, dim, tank):
     out = []
     for key in ("lo", "hi"):
         v = item.get(key)
-        if not (isinstance(v, list) and len(v) == 3 and all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in v)):
-            raise CaseError(f"{fname}: {prefix}[{i}].{key} = {v!r}: must be [x, y, z] in m")
+        if not (isinstance(v, list) and len(v) == 3 and all(finite_number(x) for x in v)):
+            raise CaseError(f"{fname}: {prefix}[{i}].{key} = {v!r}: must be [x, y, z], three finite numbers in m")
         out.append([float(x) for x in v])
     extra = set(item) - {"lo", "hi"}
     if extra:
@@ -133,17 +133,16 @@ def parse_sph_case(text: str, fname: str = "<case>") -> SphCase:
     if not isinstance(fl, list) or not fl:
         raise CaseError(f"{fname}: [[fluid]] is missing: at least one water block (lo, hi) is required")
     fluids = tuple(_box(fname, "fluid", i, it, dim, tank) for i, it in enumerate(fl))
-    obstacles = tuple(_box(fname, "obstacle", i, it, dim, tank) for i, it in enumerate(raw.get("obstacle", [])))
+    obstacles = tuple(_box(fname, "obstacle", i, it, dim, tank) for i, it in enumerate(table_list(fname, raw, "obstacle")))
     gauges = []
-    for i, g in enumerate(raw.get("gauge", [])):
+    for i, g in enumerate(table_list(fname, raw, "gauge")):
         gs = _Section(fname, f"gauge[{i}]", g)
         gname = gs.table.get("name", f"gauge{i}")
         gs.used.add("name")
         kind = gs.choice("kind", "pressure", ("pressure", "elevation"))
         pos = gs.table.get("position")
         gs.used.add("position")
-        if not (isinstance(pos, list) and len(pos) == 3 and all(
-                isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x) for x in pos)):
+        if not (isinstance(pos, list) and len(pos) == 3 and all(finite_number(x) for x in pos)):
             raise CaseError(f"{fname}: gauge[{i}].position = {pos!r}: must be [x, y, z], three finite numbers in m")
         check_name(gname, f"{fname}: gauge[{i}].name")
         if gname == "time" or gname in {g[0] for g in gauges}:
