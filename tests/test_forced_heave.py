@@ -135,6 +135,21 @@ def test_run_calls_probe_at_each_output_time():
     np.testing.assert_allclose([s[1] - z0 for s in seen], np.interp(t, _tt, z), atol=3e-4)
 
 
+def interrupted_and_resumed(fs, periods, stop_at):
+    """The run uninterrupted, its checkpoint states up to a Ctrl-C raised in the stop_at-th
+    save (checkpoints after every chunk of steps), and the run resumed from the last state."""
+    full = forced.run(fs, periods, snapshot=False)
+    saved = []
+
+    def checkpoint(state):
+        saved.append(state)
+        if len(saved) == stop_at:
+            raise KeyboardInterrupt
+    part = forced.run(fs, periods, snapshot=False, checkpoint=checkpoint, checkpoint_every=0.0)
+    assert part.interrupted
+    return full, saved, forced.run(fs, periods, snapshot=False, resume=saved[-1])
+
+
 def test_interrupted_run_resumes_from_its_checkpoint():
     # forced.run hands its state to checkpoint() (here after every 50-step chunk) and takes it
     # back through resume=: the run stopped by Ctrl-C at its 20th checkpoint and continued must
@@ -144,17 +159,8 @@ def test_interrupted_run_resumes_from_its_checkpoint():
     # far above that and far below any physical change (one time step shifts the force by ~1e-3).
     case = parse_case(SECTION.format(period=0.8, periods=2, analysis=1, tank=0.75, damp=0.35), "c.toml")
     fs = forced.setup(case, dim=2, quarter=True, alpha=0.01)
-    full = forced.run(fs, 2, snapshot=False)
-    saved = []
-
-    def checkpoint(state):
-        saved.append(state)
-        if len(saved) == 20:
-            raise KeyboardInterrupt
-
-    part = forced.run(fs, 2, snapshot=False, checkpoint=checkpoint, checkpoint_every=0.0)
-    assert part.interrupted and len(saved) == 21 and 0 < saved[-1]["time"] < full.time[-1] / 2
-    rest = forced.run(fs, 2, snapshot=False, resume=saved[-1])
+    full, saved, rest = interrupted_and_resumed(fs, 2, 20)
+    assert len(saved) == 21 and 0 < saved[-1]["time"] < full.time[-1] / 2
     assert not rest.interrupted and rest.steps == full.steps
     np.testing.assert_allclose(rest.time, full.time, rtol=0, atol=1e-12)
     np.testing.assert_allclose(rest.force, full.force, rtol=0, atol=1e-8 * np.max(np.abs(full.force)))

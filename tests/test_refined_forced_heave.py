@@ -11,7 +11,7 @@ from wecpipe.cli import cli
 from wecpipe.forced_heave import refined
 from wecpipe.sph import refine
 
-from test_forced_heave import SECTION, section
+from test_forced_heave import SECTION, interrupted_and_resumed, section
 
 
 def _case(**kw):
@@ -54,16 +54,8 @@ def test_a_two_level_run_resumes_from_its_checkpoint_to_round_off():
     # shift of one time step (~1e-3)
     case = _case()
     fs = refined.setup(case, Refinement(), dim=2, quarter=True, d_over_dp=10)
-    full = forced.run(fs, 1, snapshot=False)   # the ramp period
-    saved = []
-
-    def checkpoint(state):
-        saved.append(state)
-        if len(saved) == 15:
-            raise KeyboardInterrupt
-    part = forced.run(fs, 1, snapshot=False, checkpoint=checkpoint, checkpoint_every=0.0)
-    assert part.interrupted and 0 < saved[-1]["time"] < full.time[-1]
-    rest = forced.run(fs, 1, snapshot=False, resume=saved[-1])
+    full, saved, rest = interrupted_and_resumed(fs, 1, 15)   # over the ramp period
+    assert 0 < saved[-1]["time"] < full.time[-1]
     assert rest.steps == full.steps
     np.testing.assert_allclose(rest.force, full.force, rtol=0, atol=1e-6 * np.max(np.abs(full.force)))
 

@@ -334,7 +334,7 @@ def _forced_heave(fname, raw, body, waves):
     s = _Section(fname, "forced_heave", raw.get("forced_heave"))
     draft, shape = body.draft, body.shape
     fa = s.number("amplitude", 0.25 * draft, gt=0, unit="m")
-    fp = s.number("period", waves.period, gt=0, le=1e3, unit="s")
+    fp = s.number("period", waves.period, ge=1e-3, le=1e3, unit="s")
     dodp = s.number("d_over_dp", 20.0, gt=0, le=1e4)
     alpha = s.number("alpha", 0.01, ge=0, le=1)
     fperiods = s.integer("periods", 6, ge=2, le=1000)

@@ -24,6 +24,8 @@ from . import checks, experiment, geometry, output, refined, store
 from .analysis import analyse_series
 from .output import echo
 
+MAX_PERIODS = 1000   # as the case's forced_heave.periods
+
 # published values of SPEC section 1 (for plots and the note, not used in any computation)
 PUBLISHED_CD = {"sphere": 0.78, "cylinder1": 1.65, "cylinder2": 1.50}
 
@@ -351,8 +353,9 @@ def _check_options(fh, *, dim, dp, d_over_dp, alpha, n_periods, remesh, checkpoi
     if alpha is not None and not 0 <= alpha <= 1:
         raise InputError(f"--alpha = {alpha:g}: must be in [0, 1]")
     periods = fh.periods if n_periods is None else n_periods
-    if periods < 2:
-        raise InputError(f"--periods = {periods}: must be >= 2 (the first period is the ramp)")
+    if not 2 <= periods <= MAX_PERIODS:
+        shown = periods if periods < 10 ** 12 else f"an integer of {len(str(periods))} digits"
+        raise InputError(f"--periods = {shown}: must be from 2 (the first period is the ramp) to {MAX_PERIODS}")
     return periods, min(fh.analysis_periods, periods - 1)
 
 
