@@ -16,7 +16,7 @@ from wecpipe.cases import parse_case
 # at the end (alphabetical order put test_waves.py last; the suite's wall time then ran about
 # 70 s above half its CPU time)
 LONG_FILES = ("test_waves.py", "test_floating.py", "test_axisymmetric_body.py", "test_forced_heave_physics.py",
-              "test_runs.py", "test_remesh.py", "test_forced_heave.py", "test_axisymmetric.py")
+              "test_runs.py", "test_remesh.py", "test_forced_heave.py", "test_axisymmetric.py", "test_fuzz_options.py")
 
 
 def pytest_collection_modifyitems(items):

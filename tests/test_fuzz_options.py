@@ -22,14 +22,17 @@ OPTIONS = {"--amplitude": TYPED, "--period": TYPED, "--dp": ["0", "-1", "1e-300"
                                                               "0.05", "0.03"],
            "--d-over-dp": ["0", "-3", "nan", "inf", "x", "", "10", "12", "1e-300", "1e400", "7"],
            "--alpha": TYPED, "--periods": TYPED, "--body-refine": TYPED, "--boundary": ["mdbc", "dbc", "x", ""],
-           "--dim": ["2", "3", "axi", "4", ""], "--checkpoint-every": TYPED,
+           "--dim": ["2", "4", ""], "--checkpoint-every": TYPED,
            "--d-over-dp-sweep": ["10,12", "", "10,x", "0,10", "nan", "10,,12", "1e400"],
            "--amplitudes": ["0.01,0.02", "", "x", "-1", "0.5", "inf"],
            "--forcing-periods": ["0.8,1.0", "", "0", "nan", "x"], "--workers": ["0", "-1", "x", ""]}   # valid counts start Dask workers, beyond the sentinel
-FLAGS = ["--inviscid", "--refine", "--no-refine", "--remesh", "--full", "--axisymmetric", "-q", "--json"]
+# the 3D and axisymmetric geometries are left out: a 3D set-up takes seconds, an axisymmetric
+# one a BEM solve of the body (tens of seconds), and the option checks they pass through are
+# the 2D section's
+FLAGS = ["--inviscid", "--refine", "--no-refine", "--remesh", "-q", "--json"]
 
 
-@settings(max_examples=int(os.environ.get("WECPIPE_FUZZ_EXAMPLES", 50)), deadline=None,
+@settings(max_examples=int(os.environ.get("WECPIPE_FUZZ_EXAMPLES", 200)), deadline=None,
           suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(opts=st.dictionaries(st.sampled_from(sorted(OPTIONS)), st.none(), min_size=1, max_size=3).flatmap(
     lambda keys: st.fixed_dictionaries({k: st.sampled_from(OPTIONS[k]) for k in keys})),
@@ -43,8 +46,9 @@ def test_forced_heave_options_give_a_run_or_a_one_line_error(opts, flags, tmp_pa
         raise _WouldRun
     monkeypatch.setattr(experiment, "run", sentinel)
     args = ["forced-heave", str(case)] + [x for k, v in opts.items() for x in (k, v)] + flags
-    if "--dim" not in opts and "--axisymmetric" not in flags:
+    if "--dim" not in opts:
         args += ["--dim", "2"]   # the 2D section (a 3D default tank would be large)
+    args += ["--b33", "inviscid"]   # B33 from the inviscid run, not a BEM solve at each period tried
     out = tmp / "out"
     r = CliRunner().invoke(cli, args + ["--out", str(out)])
     if isinstance(r.exception, _WouldRun):
