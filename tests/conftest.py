@@ -12,9 +12,7 @@ import pytest
 from wecpipe.cases import parse_case
 
 # The files of a few minutes of SPH each, longest first: with --dist loadfile the workers take
-# whole files in collection order, so a long file collected last leaves the other worker idle
-# at the end (alphabetical order put test_waves.py last; the suite's wall time then ran about
-# 70 s above half its CPU time)
+# whole files in collection order, and a long file collected last leaves the other worker idle
 LONG_FILES = ("test_waves.py", "test_floating.py", "test_axisymmetric_body.py", "test_forced_heave_physics.py",
               "test_runs.py", "test_remesh.py", "test_forced_heave.py", "test_axisymmetric.py", "test_fuzz_options.py")
 
