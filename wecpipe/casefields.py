@@ -28,6 +28,11 @@ def finite_number(x) -> bool:
         return False
 
 
+def shown_int(v) -> str:
+    """An integer for an error line: itself, or its size when it has too many digits to show."""
+    return str(v) if abs(v) < 10 ** 12 else f"an integer of about {int(v.bit_length() * 0.30103) + 1} digits"
+
+
 def table_list(fname, raw, key):
     """The array of tables [[key]] of a parsed file (empty when absent), or a one-line error."""
     items = raw.get(key, [])
@@ -73,7 +78,7 @@ class _Section:
         try:
             v = float(v)
         except OverflowError:   # an integer beyond the floats' range
-            raise self._err(key, f"an integer of about {int(v.bit_length() * 0.30103) + 1} digits", "must be finite") from None
+            raise self._err(key, shown_int(v), "must be finite") from None
         if math.isnan(v) or (math.isinf(v) and not allow_inf):
             raise self._err(key, v, "must be finite")
         u = f" [{unit}]" if unit else ""

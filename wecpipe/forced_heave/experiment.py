@@ -99,7 +99,7 @@ class _Runner:
         self.prev_t, self.prev_f, self.prev_wall = np.zeros(0), np.zeros(0), 0.0
         self.remeshed = {"split": 0, "merged": 0}
         self.sim = None
-        self.t0 = self.last_ckpt = _time.perf_counter()
+        self.t0 = self.last_ckpt = None   # the wall clock from the end of start()
 
     def new_sim(self, particles):
         t, z, v = self.motion
@@ -109,7 +109,12 @@ class _Runner:
         return s_
 
     def start(self, resume):
-        """The simulation at t = 0, or restored from a checkpoint's state."""
+        """The simulation at t = 0, or restored from a checkpoint's state; the wall clock (for
+        the run's wall time and the checkpoints' spacing) starts once it is built."""
+        self._restore(resume)
+        self.t0 = self.last_ckpt = _time.perf_counter()
+
+    def _restore(self, resume):
         fs = self.fs
         if resume is None:
             self.sim = self.new_sim(fs.particles)
@@ -228,7 +233,6 @@ def run(fs: ForcedHeaveSetup, periods: int, *, progress=None, snapshot=True, eve
     st, t_end, motion = _settings_and_motion(fs, periods)
     r = _Runner(fs, st, motion, checkpoint, checkpoint_every, progress)
     r.start(resume)
-    r.t0 = r.last_ckpt = _time.perf_counter()
     stats = r.segments(t_end, resume, every, callback)
     sim = r.sim
     if stats.interrupted and checkpoint is not None:

@@ -18,6 +18,7 @@ import click
 import numpy as np
 
 from .. import io
+from ..casefields import shown_int
 from ..cases import ForcedHeave, Refinement, load_case
 from ..errors import InputError, SimulationError
 from . import checks, experiment, geometry, output, refined, store
@@ -354,8 +355,7 @@ def _check_options(fh, *, dim, dp, d_over_dp, alpha, n_periods, remesh, checkpoi
         raise InputError(f"--alpha = {alpha:g}: must be in [0, 1]")
     periods = fh.periods if n_periods is None else n_periods
     if not 2 <= periods <= MAX_PERIODS:
-        shown = periods if periods < 10 ** 12 else f"an integer of {len(str(periods))} digits"
-        raise InputError(f"--periods = {shown}: must be from 2 (the first period is the ramp) to {MAX_PERIODS}")
+        raise InputError(f"--periods = {shown_int(periods)}: must be from 2 (the first period is the ramp) to {MAX_PERIODS}")
     return periods, min(fh.analysis_periods, periods - 1)
 
 
