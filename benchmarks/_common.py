@@ -9,8 +9,9 @@ import sys
 import time
 from pathlib import Path
 
-HERE = Path(__file__).resolve().parent
-ROOT = HERE.parent
+BENCHMARKS = Path(__file__).resolve().parent
+ROOT = BENCHMARKS.parent
+HERE = BENCHMARKS   # where read/write/update keep the JSON; studies/_study.py points it at studies/
 
 
 def machine():
@@ -22,12 +23,12 @@ class CorruptJson(Exception):
     """A benchmark's JSON exists but does not parse."""
 
 
-def read(name):
-    """The JSON a benchmark wrote earlier (HERE / name.json), or {} when there is none. A file
+def read(name, folder=None):
+    """The JSON a benchmark wrote earlier (folder, default HERE, / name.json), or {} when there is none. A file
     that exists but does not parse raises CorruptJson: treating it as empty would let `update`
     write back only the new rows and lose every earlier one (the writes are atomic, so a corrupt
     file means someone edited it; mend or remove it by hand)."""
-    path = HERE / f"{name}.json"
+    path = (folder or HERE) / f"{name}.json"
     try:
         text = path.read_text()
     except FileNotFoundError:

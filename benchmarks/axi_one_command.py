@@ -1,4 +1,4 @@
-"""Issue 6, "done when": cylinder2's Cd at D/dp = 50 from one command, and how long it takes.
+"""Cylinder2's Cd at D/dp = 50 from one command, and how long it takes.
 
 Runs `wecpipe forced-heave CASE --json --out OUT` (default cases/cylinder2_axi.toml: the
 axisymmetric model at coefsound 5 with every h c0 term of coefsound 15, docs/axisymmetric.md, "A Cd in

@@ -1,4 +1,4 @@
-"""Issue 6 (e): cylinder2's forced heave at one D/dp in the 3D quarter tank and in the
+"""Cylinder2's forced heave at one D/dp in the 3D quarter tank and in the
 axisymmetric mode, side by side, to show how much the axisymmetric assumption changes A33 and
 Cd at a resolution the 3D run can afford.
 

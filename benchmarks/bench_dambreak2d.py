@@ -1,4 +1,4 @@
-"""Issue 3, point 5 (part): the 2D dam break front against Martin & Moyce (1952), n^2 = 2,
+"""The 2D dam break front against Martin & Moyce (1952), n^2 = 2,
 at increasing resolution, for DBC and mDBC; errors per time, written as JSON.
 
     python benchmarks/bench_dambreak2d.py [--n 20,40,80]
@@ -45,7 +45,7 @@ KO_MPS = np.array([[0.000, 1.002], [0.227, 1.019], [0.416, 1.091], [0.591, 1.205
                    [0.958, 1.512], [1.095, 1.637], [1.226, 1.771], [1.381, 1.931], [1.536, 2.100],
                    [1.684, 2.268], [1.858, 2.480], [2.043, 2.707], [2.278, 3.004], [2.451, 3.251],
                    [2.604, 3.481], [2.752, 3.700], [2.943, 3.997]])
-TO_2_5 = MM[:, 0] <= 2.5   # the points up to T = 2.5, the range of issue 3's target
+TO_2_5 = MM[:, 0] <= 2.5   # the points up to T = 2.5, the range of the accuracy target
 DT_STAR = 0.025   # sampling of the SPH front in T (linear interpolation between samples)
 
 

@@ -1,4 +1,4 @@
-"""Issue 2, point 7: wall time of a 201-point power sweep and a 60-period RAO with
+"""Wall time of a 201-point power sweep and a 60-period RAO with
 cached BEM (in-process and whole CLI call), and of a cold 40-frequency BEM solve.
 
     python benchmarks/bench_freqdomain.py

@@ -1,4 +1,4 @@
-"""Issue 3, point 1 (precision): the error of single-precision pair arithmetic against double on the
+"""The error of single-precision pair arithmetic against double on the
 dam breaks. At a developed state (simulated time --time, the column well into its collapse) the fluid rates of [SPH-2]..[SPH-5] are
 evaluated twice on the same particles: in double (the solver) and with every pair term in float
 (positions kept in double, separations rounded to float, as DualSPHysics does). Reported: the rms

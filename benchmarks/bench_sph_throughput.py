@@ -1,4 +1,4 @@
-"""Issue 3, point 5 (part): SPH throughput in particle-steps per second for the 3D dam
+"""SPH throughput in particle-steps per second for the 3D dam
 break with obstacle (cases/dambreak3d.toml) and the 2D dam break at three sizes, with 1 and
 2 OpenMP threads, and the parallel efficiency. Each size runs a fixed number of steps from
 the initial state (after 20 warm-up steps), three times, the fastest kept (shared cores).
@@ -12,7 +12,7 @@ so the cost of a step depends on the flow: the 40-step windows right after the g
 times the whole 3D dam break (t = 0 to 1 s, 2 threads) at that dp with the lists reused and with
 a fresh search at every stage, the figure to compare with other codes' run times; --skins
 times the whole run at each of these list skins (in units of h, or auto: chosen at each gather from the
-drift rate, the default since issue 3's last session; before it the default was 0.05) and
+drift rate, the default) and
 --no-fresh leaves out the run without lists; --whole-threads runs each whole-run variant
 with these OpenMP thread counts (default 2).
 

@@ -1,4 +1,4 @@
-"""Issue 3, point 5 (PySPH): PySPH's own 3D dam break (SPHERIC test 2, pysph.examples.dam_break_3d,
+"""PySPH's own 3D dam break (SPHERIC test 2, pysph.examples.dam_break_3d,
 --hdx 1.732) and wecpipe on the same geometry, resolution and smoothing length, timed in one
 run of this script, with 1 and 2 OpenMP threads. Prints particle-steps per second for both and
 their ratio, per particle and per fluid particle, and writes bench_vs_pysph.json.

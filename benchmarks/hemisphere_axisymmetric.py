@@ -1,4 +1,4 @@
-"""Issue 6 ladder (c): the inviscid forced heave of the hemisphere (cases/sphere.toml: R = 2.5 m,
+"""The inviscid forced heave of the hemisphere (cases/sphere.toml: R = 2.5 m,
 centre at the still level) in the axisymmetric mode, A33 and B33 against Capytaine.
 
 Each point is the user's command, run as a subprocess:
@@ -97,7 +97,7 @@ def main(argv=None):
         # merged into the document on disk now (another run may have added rows since this one started)
         update(NAME, lambda old: {
             "command": "python benchmarks/hemisphere_axisymmetric.py " + " ".join(sys.argv[1:] if argv is None else argv),
-            "note": "issue 6 (c): the hemisphere (R = 2.5 m, centre at the still level) inviscid, "
+            "note": "the hemisphere (R = 2.5 m, centre at the still level) inviscid, "
                     "T = 3.2 s, a = 0.25 m, tank depth 8 m (lambda/2), against Capytaine in deep water; "
                     "errors are SPH / BEM - 1; per-period values show the run-to-run scatter",
             "runs": merge_rows(old.get("runs", []), [row], key),

@@ -1,4 +1,4 @@
-"""Issue 6 ladder (d): Cd of cylinder2 and cylinder1 from the axisymmetric forced heave at
+"""Cd of cylinder2 and cylinder1 from the axisymmetric forced heave at
 increasing D/dp, against SPEC section 1, with wall time and particle count per run, and the
 cost of D/dp = 50 and 100 extrapolated from the measured scaling.
 

@@ -1,4 +1,4 @@
-"""SPH throughput when the cores are shared (issue 43, point 5): the 2D dam break (4,658
+"""SPH throughput when the cores are shared: the 2D dam break (4,658
 particles, 0.05 s of simulated time) alone, beside one busy single-threaded process, and two
 runs at once, each with OpenMP threads that spin while waiting (OMP_WAIT_POLICY=active, about
 libgomp's default before wecpipe set its own), that sleep (passive, wecpipe's default), or that

@@ -1,4 +1,4 @@
-"""Verification ladder of the axisymmetric (r, z) SPH mode (SPEC section 5b, issue 6).
+"""Verification ladder of the axisymmetric (r, z) SPH mode (SPEC section 5b).
 
 (a) still cylindrical tank: bottom pressure / (rho g d), rms and max radial velocity /
     sqrt(g d), density noise near the axis and elsewhere, particle area range; two

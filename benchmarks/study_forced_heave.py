@@ -1,4 +1,4 @@
-"""Issue 5, point 6: forced-heave coefficients at increasing resolution.
+"""Forced-heave coefficients at increasing resolution.
 
 (a) the sphere's A33 and B33 (inviscid, a = 0.25 m) at three periods against Capytaine;
 (b) Cd of cylinder2 (a = 0.1 m, T = 1.2 s) and cylinder1 (a = 0.045 m, T = 1.5 s) against

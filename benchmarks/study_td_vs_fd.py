@@ -1,4 +1,4 @@
-"""Issue 4, point 4: cylinder2 (H = 0.15 m, T = 1.2 s, Cd = 1.5), power against PTO
+"""Cylinder2 (H = 0.15 m, T = 1.2 s, Cd = 1.5), power against PTO
 setting (linear and Coulomb) from the time-domain and frequency-domain models,
 with the relative difference per point, and the wall time of 100 wave periods.
 

@@ -1,4 +1,4 @@
-"""A four-point SPH sweep on two Dask workers against the same sweep in one process (issue 43),
+"""A four-point SPH sweep on two Dask workers against the same sweep in one process,
 and the same sweep killed with SIGKILL once its first point is written, then started again.
 
     python benchmarks/sweep_scale.py [--d-over-dp 20,22,24,26] [--periods 3]

@@ -378,7 +378,7 @@ def test_resolution_sweep_reports_richardson_extrapolation(tmp_path):
 def test_dissipation_coefsound_keeps_the_h_c0_terms_at_a_lower_sound_speed(tmp_path, monkeypatch):
     # forced_heave.dissipation_coefsound = 15 with coefsound = 10: alpha, delta and the
     # near-axis floor are scaled by 15/10, so alpha c0 and delta c0 are those of coefsound 15
-    # while dt ~ h / c0 grows by 1.5 (benchmarks/axi_same_dissipation.py: cylinder2's Cd at
+    # while dt ~ h / c0 grows by 1.5 (studies/axi_same_dissipation.py: cylinder2's Cd at
     # D/dp 30 stays within 0.01). The products are exact up to round-off (1e-12). Left out (0)
     # the settings are bitwise those of before the field existed, and the case hash is that of
     # the field at its default.

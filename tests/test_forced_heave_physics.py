@@ -165,7 +165,7 @@ def test_body_on_a_finer_lattice_is_a_smoother_wall():
     # The same energy budget with the body's particles at dp/2 (body_refine = 2, the default)
     # instead of dp: a finer wall is less rough on the fluid's scale, so less power is lost near
     # the body and B33 from the force comes down towards Ursell's (1949) 7821 N s/m per m
-    # (benchmarks/energy_budget_2d.py; docs/validation.md, "Wall roughness", for finer runs).
+    # (studies/energy_budget_2d.py; docs/validation.md, "Wall roughness", for finer runs).
     # At this coarse D/dp = 12 (measured: P_wave / P_in 0.55 -> 0.78, B33 +47 % -> +20 % of
     # Ursell's) the test asks for the ratio up by 0.12, B33 down by 12 %, dp/1 more than 35 %
     # above Ursell's and dp/2 less than 30 %: a finer body that changed nothing fails them all.

@@ -140,7 +140,7 @@ class ForcedHeave:
     density diffusion delta and axi_axis_alpha act at the run's c0; a number: they are the values
     at c0 = dissipation_coefsound sqrt(g depth) and are scaled by dissipation_coefsound /
     coefsound, which keeps every term that scales with h c0 while a lower coefsound takes fewer
-    steps; docs/axisymmetric.md, benchmarks/axi_same_dissipation.py), dim (the geometry
+    steps; docs/axisymmetric.md, studies/axi_same_dissipation.py), dim (the geometry
     `wecpipe forced-heave` runs when neither --dim nor --axisymmetric is given: "3", the default,
     "2" or "axi"; a choice of model, not of physics, so it stays out of the case hash: the run
     keys carry the geometry a run used).

@@ -3,7 +3,7 @@
 // h_1) fills the refinement box and a guard band around it; level 0 (coarse, h_0) fills the
 // whole domain. A particle interacts with particles of its own level only, so every sum is a
 // uniform-resolution SPH sum (a kernel that changes h within its support breaks the pressure
-// term's zeroth-order consistency: benchmarks/refine_hydrostatic.py measures that scheme).
+// term's zeroth-order consistency: studies/refine_hydrostatic.py measures that scheme).
 // Fine particles are active inside the box and coarse ones outside it; the others are
 // passive: their density (to first order: moving least squares on the other level's active
 // particles, exact for linear fields, so hydrostatic pressure crosses the box edge

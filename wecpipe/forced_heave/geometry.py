@@ -312,7 +312,7 @@ def _solver_settings(case, dim, dp, coefh, axi, depth, alpha, boundary, lo, hi, 
     c0 = fh.coefsound * math.sqrt(g * depth)
     # forced_heave.dissipation_coefsound: alpha, delta and the near-axis floor given at another
     # c0, scaled so that alpha c0 and delta c0 (the [SPH-3] and [SPH-5] terms, about h c0) are
-    # those of that c0 (1 by default); benchmarks/axi_same_dissipation.py: Cd stays, in fewer steps
+    # those of that c0 (1 by default); studies/axi_same_dissipation.py: Cd stays, in fewer steps
     ds = fh.dissipation_scale
     return sph.SolverSettings(dim=dim, dp=dp, c0=c0, coefh=coefh, rho0=case.water.density, gravity=g,
                               axisymmetric=axi, axi_momentum=fh.axi_momentum, wall_force=fh.wall_force,

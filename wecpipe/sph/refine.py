@@ -15,7 +15,7 @@ two levels and keeps the fine one in step with the flow between segments of a ru
 
 Barcarolo et al. (2014, JCP 273) and Chiron et al. (2018, JCP 354) for the method; the choice
 over the split-and-merge of Vacondio et al. (2013, 2016) is measured in
-benchmarks/refine_hydrostatic.py.
+studies/refine_hydrostatic.py.
 """
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Issue 6: does the tank change the per-period Cd of the axisymmetric forced heave?
+"""Does the tank change the per-period Cd of the axisymmetric forced heave?
 
 Over six periods the per-period Cd of cylinder1 at D/dp 28 fell from 1.73 (period 2) to 0.93
 (periods 5 and 6) in the default tank (radius R + 1 wavelength, damping over its outer half
@@ -16,10 +16,10 @@ through it could reach the body in the analysed periods. This script runs the sa
 If the per-period coefficients of two tanks agree while both are free of returning waves, the
 settled value is the body's; if they part when the returning wave arrives, the tank is in it.
 
-    python benchmarks/axi_tank_check.py [--case cylinder1] [--d-over-dp 28] [--periods 6]
+    python studies/axi_tank_check.py [--case cylinder1] [--d-over-dp 28] [--periods 6]
         [--tanks 1.0:0.5 2.0:1.0]     (tank_wavelengths:damping_wavelengths)
 
-Writes benchmarks/axi_tank_check.json (rows kept across runs, keyed by case, D/dp, tank,
+Writes studies/axi_tank_check.json (rows kept across runs, keyed by case, D/dp, tank,
 damping length and periods; a finished row is not rerun).
 """
 from __future__ import annotations
@@ -30,6 +30,7 @@ import math
 import time
 
 import numpy as np
+import _study  # noqa: F401  (first: the benchmarks' helpers on the path)
 from _common import ROOT, merge_rows, read, update
 
 from wecpipe import forced_heave as forced

@@ -2,7 +2,7 @@
 
 The SPH damping zone relaxes velocities towards zero at the rate sigma(x) = sigma_max s^2,
 s = (x - x0) / L rising from 0 to 1 over the zone of length L, with the tank wall behind it
-(cpp/sph/simulation.hpp, apply_damping; sigma_max = 3 omega in wecpipe.forced). For a
+(cpp/sph/zones.hpp, apply_damping; sigma_max = 3 omega in the forced-heave tank). For a
 time-harmonic long wave (exp(-i omega t)) in a channel the linear equations with that damping are
 
     -i omega eta + h u' = 0,     -i omega u + g eta' + sigma(x) u = 0,
@@ -13,15 +13,16 @@ Units: wavelength 1, phase speed 1 (g h = 1). This is a guide to how the reflect
 the zone's length and rate, not the SPH figure: the model has no depth dependence and no
 particles (docs/validation.md, 'Tank size').
 
-    python benchmarks/damping_zone_1d.py
+    python studies/damping_zone_1d.py
 
-Writes benchmarks/damping_zone_1d.json.
+Writes studies/damping_zone_1d.json.
 """
 from __future__ import annotations
 
 import math
 
 import numpy as np
+import _study  # noqa: F401  (first: the benchmarks' helpers on the path)
 from _common import write
 from scipy.integrate import solve_ivp
 

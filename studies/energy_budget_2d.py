@@ -1,4 +1,4 @@
-"""Issues 5 and 6, diagnosis: the energy budget of an inviscid 2D forced heave, with no BEM.
+"""The energy budget of an inviscid 2D forced heave, with no BEM.
 
 The hemisphere's B33 is 10-20 % above Capytaine's while its radiated wave is 5-10 % low
 (hemisphere_energy_axisymmetric.py). This script asks whether that loss belongs to the
@@ -23,10 +23,10 @@ written here from the formulas of Ursell's paper), and B33 = rho g^2 (|eta| / a)
 energy flux of the two waves, deep water). The tank is 8 m deep, K d = 3.1: the deep-water
 flux differs from the finite-depth one by under 1 %.
 
-    python benchmarks/energy_budget_2d.py [--d-over-dp 26] [--boundary mdbc] [--wall-force normal]
+    python studies/energy_budget_2d.py [--d-over-dp 26] [--boundary mdbc] [--wall-force normal]
         [--amplitude 0.25] [--delta 0.1] [--coefsound 15] [--periods 6] [--body-refine 2]
 
-Lists (comma-separated) run every combination. Rows merge into benchmarks/energy_budget_2d.json
+Lists (comma-separated) run every combination. Rows merge into studies/energy_budget_2d.json
 by all of these. Run alone: D/dp 26 takes about 2.5 min on one thread, 52 about 8 times that.
 """
 from __future__ import annotations
@@ -38,6 +38,7 @@ import math
 
 import numpy as np
 
+import _study  # noqa: F401  (first: the benchmarks' helpers on the path)
 from _common import merge_rows, update
 from hemisphere_axisymmetric import case_text
 from hemisphere_energy_axisymmetric import PERIOD, first_harmonic
@@ -157,7 +158,7 @@ def main(argv=None):
               f"wave {row['error_eta']:+.1%}", flush=True)
         # merged into the rows on disk now (another run may have added some since this one started)
         update(NAME, lambda old: {
-            "command": "python benchmarks/energy_budget_2d.py " + " ".join(argv if argv is not None else __import__("sys").argv[1:]),
+            "command": "python studies/energy_budget_2d.py " + " ".join(argv if argv is not None else __import__("sys").argv[1:]),
             "note": "issues 5/6: inviscid 2D forced heave of the half-immersed circle R = 2.5 m, T = 3.2 s: "
                     "power put in by the body against the radiated waves' energy flux at x = 5-8 m",
             "runs": merge_rows(old.get("runs", []), [row], key)})

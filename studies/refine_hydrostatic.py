@@ -12,7 +12,7 @@ Printed: the largest displacement of an active particle over its own spacing, th
 speed over sqrt(g d), and the pressure of the active particles near points along lines
 through the box, over rho g (d - z), as its range.
 
-  python benchmarks/refine_hydrostatic.py [--json out.json]
+  python studies/refine_hydrostatic.py [--json out.json]
 """
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Issue 6: what splitting and merging of rings (`--remesh`, wecpipe/remesh.py) does to the
+"""What splitting and merging of rings (`--remesh`, wecpipe/sph/remesh.py) does to the
 axisymmetric forced heave of cylinder2: particle areas reached, rings split and merged, A33 and
 Cd, against the same run without it.
 
@@ -11,15 +11,16 @@ without remeshing is taken from benchmarks/ladder_axisymmetric.json when it hold
 point (case, D/dp, periods, default form, coefsound and body lattice), and run otherwise.
 
 Run alone (OpenMP threads spin):
-    python benchmarks/axi_remesh.py [--points cylinder2:10:6 cylinder2:30:3 cylinder2:50:3] [--out results/axi_remesh]
-Writes benchmarks/axi_remesh.json.
+    python studies/axi_remesh.py [--points cylinder2:10:6 cylinder2:30:3 cylinder2:50:3] [--out results/axi_remesh]
+Writes studies/axi_remesh.json.
 """
 from __future__ import annotations
 
 import argparse
 from pathlib import Path
 
-from _common import ROOT, CliFailed, cli_json, read, write
+import _study  # noqa: F401  (first: the benchmarks' helpers on the path)
+from _common import BENCHMARKS, ROOT, CliFailed, cli_json, read, write
 
 FIELDS = ("added_mass", "radiation_damping", "drag_coefficient", "spread", "per_period", "particles",
           "particles_end", "rings_split", "rings_merged", "particle_area_range", "wall_time_s", "steps",
@@ -41,7 +42,7 @@ def run(case, n, periods, remesh, out):
 
 
 def from_ladder(case, n, periods):
-    for r in reversed(read("ladder_axisymmetric").get("runs", [])):
+    for r in reversed(read("ladder_axisymmetric", folder=BENCHMARKS).get("runs", [])):
         if (r["case"], r["d_over_dp"], r["periods"]) == (case, n, periods) and r.get("status") == "ok" \
                 and r.get("axi_momentum") == "ring" and r.get("coefsound", 15.0) == 15.0 \
                 and r.get("body_refine", 1) == 2:

@@ -1,4 +1,4 @@
-"""Issue 6: does a lower sound speed with the same numerical dissipation give the same Cd?
+"""Does a lower sound speed with the same numerical dissipation give the same Cd?
 
 The axisymmetric forced heave of cylinder2 takes its time step from the sound speed
 (dt = CFL h / c0, [SPH-7]): c0 = coefsound sqrt(g d) with coefsound 15 (the paper's). Its Cd
@@ -11,10 +11,10 @@ with alpha, delta and axis_alpha raised by the same factor keeps every dissipati
 takes 15 / coefsound times fewer steps. This script runs that and sets it beside the ladder's
 row at the same D/dp (benchmarks/ladder_axisymmetric.json, the default tank, 3 periods).
 
-    python benchmarks/axi_same_dissipation.py [--case cylinder2] [--d-over-dp 30] [--coefsound 10]
+    python studies/axi_same_dissipation.py [--case cylinder2] [--d-over-dp 30] [--coefsound 10]
         [--periods 3]
 
-Run alone (OpenMP threads spin). Writes benchmarks/axi_same_dissipation.json (rows keyed by case,
+Run alone (OpenMP threads spin). Writes studies/axi_same_dissipation.json (rows keyed by case,
 D/dp, coefsound and periods; a rerun replaces its row).
 """
 from __future__ import annotations
@@ -26,7 +26,8 @@ import sys
 import time
 
 import numpy as np
-from _common import ROOT, merge_rows, read, update
+import _study  # noqa: F401  (first: the benchmarks' helpers on the path)
+from _common import BENCHMARKS, ROOT, merge_rows, read, update
 
 from wecpipe import forced_heave as forced
 from wecpipe.bem import hydro
@@ -69,7 +70,7 @@ def main():
            "body_refine": fs.body_refine, "particles": int(fs.particles.n), "steps": run.steps, "wall_time_s": wall,
            "added_mass": co.added_mass, "a33_bem": float(a33[0]), "drag_coefficient": co.drag_coefficient,
            "spread": co.spread, "per_period": co.per_period}
-    ladder = [r for r in read("ladder_axisymmetric").get("runs", [])
+    ladder = [r for r in read("ladder_axisymmetric", folder=BENCHMARKS).get("runs", [])
               if r["case"] == args.case and r["d_over_dp"] == args.d_over_dp and r.get("status") == "ok"
               and r.get("periods") == args.periods and r.get("coefsound", 15.0) == fh0.coefsound
               and r.get("body_refine", 1) == fs.body_refine and r.get("axi_momentum") == fh0.axi_momentum

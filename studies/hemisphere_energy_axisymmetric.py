@@ -1,4 +1,4 @@
-"""Issue 6 ladder (c), diagnosis: where the hemisphere's B33 error comes from, by an energy budget.
+"""Where the hemisphere's B33 error comes from, by an energy budget.
 
 The inviscid forced heave of the hemisphere (cases/sphere.toml, R = 2.5 m, centre at the still
 level; T = 3.2 s, a = 0.25 m, the tank of hemisphere_axisymmetric.py) in the axisymmetric mode,
@@ -22,10 +22,10 @@ eta(r) = sum_a w(r_a - r) V_a - d, V_a = m_a / (2 pi r_a rho_a) the ring's area 
 plane and w a Gaussian of standard deviation 1.5 dp (integral 1), i.e. mass conservation in a
 strip, smooth in time.
 
-    python benchmarks/hemisphere_energy_axisymmetric.py [--d-over-dp 25,35,50] [--boundary mdbc]
+    python studies/hemisphere_energy_axisymmetric.py [--d-over-dp 25,35,50] [--boundary mdbc]
         [--periods 5] [--body-refine 2]
 
-Rows merge into benchmarks/hemisphere_energy_axisymmetric.json by (D/dp, boundary, periods,
+Rows merge into studies/hemisphere_energy_axisymmetric.json by (D/dp, boundary, periods,
 body_refine); rows without body_refine ran with the body at dp (K = 1).
 Run alone (OpenMP threads spin); D/dp 25 / 35 / 50 take about 1.5 / 4.5 / 10 min on 2 cores.
 """
@@ -36,6 +36,7 @@ import math
 
 import numpy as np
 
+import _study  # noqa: F401  (first: the benchmarks' helpers on the path)
 from _common import merge_rows, read, update
 from hemisphere_axisymmetric import case_text
 
@@ -152,9 +153,9 @@ def main(argv=None):
         # merged into the rows on disk now (another run may have added some since this one started),
         # each against the same reference as at the start
         rows = update(NAME, lambda old: {
-            "command": "python benchmarks/hemisphere_energy_axisymmetric.py "
+            "command": "python studies/hemisphere_energy_axisymmetric.py "
                        + " ".join(argv if argv is not None else __import__("sys").argv[1:]),
-            "note": "issue 6 (c): energy budget of the hemisphere's inviscid forced heave (axisymmetric, "
+            "note": "energy budget of the hemisphere's inviscid forced heave (axisymmetric, "
                     "T = 3.2 s, a = 0.25 m): power put in by the body against the power carried by the "
                     "radiated wave (gauges at 7.5 and 10 m), both over Capytaine's 1/2 B33 omega^2 a^2",
             "runs": merge_rows([against_bem(r, reference(ref_cache, r["depth"])) for r in old.get("runs", [])],
