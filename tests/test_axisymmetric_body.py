@@ -15,18 +15,17 @@ from test_axisymmetric import SMALL
 @pytest.mark.slow
 def test_inviscid_cylinder_runs_through_with_the_near_axis_floor():
     # cylinder2's inviscid axisymmetric forced heave at D/dp = 10 (3 periods): without a
-    # near-axis viscosity floor a ring near the axis was shot down it and through the floor
-    # (stopped at t = 2.5 s, measured); at this coarse resolution 2h covers two thirds of the
-    # body's radius and the floor needs 0.05 (the default 0.01 carries D/dp = 20 and 30 through;
-    # docs/axisymmetric.md). It must run through, with the two analysed periods' B33
-    # within 10 % of each other (measured 23.1 and 23.4 kg/s: separation at the sharp edge,
-    # which an inviscid SPH run has too, not BEM's 4.0) and A33 within 25 % of BEM's 6.08 kg
-    # (measured 6.55: coarse; the periods give 5.8 and 7.3).
-    # In the tank the figures were measured in (R + 1 wavelength, zone of 1/2, the default before
-    # docs/validation.md 'Tank size'): the subject is the floor, and this tank costs half the default one.
+    # near-axis viscosity floor a ring near the axis is shot down it and through the floor. At
+    # this coarse resolution 2h covers two thirds of the body's radius and the floor needs 0.05
+    # (the default 0.01 carries D/dp = 20 and 30 through; docs/axisymmetric.md): with 0.01 or
+    # none the run stops before 3.4 s (measured). With 0.05 it must run through, with the two
+    # analysed periods' B33 within 10 % of each other (measured 22.5 and 22.2 kg/s: separation at
+    # the sharp edge, which an inviscid SPH run has too, not BEM's 4.0) and A33 within 25 % of
+    # BEM's 6.08 kg (measured 6.36: coarse; the periods give 5.7 and 7.0). The tank is cut to
+    # 0.6 wavelengths with a 0.3 damping band (the subject is the floor; two thirds the particles).
     case = load_case("cases/cylinder2.toml")
     case = dataclasses.replace(case, forced_heave=dataclasses.replace(
-        case.forced_heave, axi_axis_alpha=0.05, tank_wavelengths=1.0, damping_wavelengths=0.5))
+        case.forced_heave, axi_axis_alpha=0.05, tank_wavelengths=0.6, damping_wavelengths=0.3))
     fs = forced.setup(case, dim="axi", d_over_dp=10, alpha=0.0)
     assert fs.settings.axis_alpha == 0.05 and fs.settings.alpha == 0.0
     run = forced.run(fs, 3, snapshot=False)
@@ -40,20 +39,17 @@ def test_inviscid_cylinder_runs_through_with_the_near_axis_floor():
 def test_buoyancy_of_a_body_at_rest_from_ring_forces(shape):
     # the force on the body integrates p n_z 2 pi r ds: at rest it must be the buoyancy
     # rho g V (lattice volume). SPH's wall offset costs a few per cent, first order in dp:
-    # measured +1.3 % / +0.9 % (cylinder) and +2.4 % / +1.2 % (hemisphere, a staircase
-    # surface) at D/dp = 20 / 30 over t = 0.5-1 s (uncorrected ring form: +3.2 / +1.5 % and
-    # +5.3 / +2.3 %); on the AVX2 machine of sessions 18-19 +1.6 / +1.0 % and +2.1 / -0.5 % over
-    # 0.5-1 s, +1.2 / +0.7 % and +1.9 / -0.1 % over 0.3-0.6 s, the window used here (the start-up
-    # has settled by 0.3 s: the windows agree within 0.4 %, and the shorter run saves 40 %).
-    # The test asks for 2 % at D/dp = 30 and for the error to fall from 20 to 30 (a force that
-    # does not converge to the buoyancy fails).
+    # measured +1.2 % / +0.9 % (cylinder) and +1.9 % / +0.1 % (hemisphere, a staircase surface)
+    # at D/dp = 20 / 30 over t = 0.3-0.5 s, after the start-up has settled (over 0.3-0.6 s:
+    # +1.2 / +0.7 % and +1.9 / -0.1 %). The test asks for 2 % at D/dp = 30 and for the error to
+    # fall from 20 to 30 (a force that does not converge to the buoyancy fails).
     case = parse_case(SMALL.format(shape=shape), "s.toml")   # the sphere's draft 0.1 m is its radius
     err = []
     for n in (20, 30):
         fs = forced.setup(case, dim="axi", d_over_dp=n)
         assert fs.symmetry_factor == 1.0 and fs.axisymmetric
         sim = sph.make_simulation(fs.settings, fs.particles)
-        sim.run_until(0.6, 10 ** 9)
+        sim.run_until(0.5, 10 ** 9)
         bf = sim.body_forces(0)
         t, fz = np.asarray(bf["time"]), np.asarray(bf["fz"])
         err.append(fz[t > 0.3].mean() / (1000 * 9.81 * fs.body_volume) - 1.0)

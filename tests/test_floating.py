@@ -1,7 +1,8 @@
 """The floating body in SPH (SPEC section 5, "Bodies") and the free decay [DC-1].
 
 The SPH runs use cylinder2 (D = 0.3 m, draft 0.28 m) axisymmetric at D/dp = 10 in a tank one
-radiated wavelength wide: coarse, but its natural period, buoyancy and work books are what a
+radiated wavelength wide, at coefsound 10 (the flow's Mach number about 0.01; 1.5 times
+fewer steps than 15): coarse, but its natural period, buoyancy and work books are what a
 floating body must get right at any resolution.
 """
 import json
@@ -35,6 +36,7 @@ n_omega = 30
 d_over_dp = 10
 tank_wavelengths = 1
 damping_wavelengths = 0.5
+coefsound = 10
 """
 
 
@@ -70,7 +72,7 @@ def test_decay_analysis_recovers_linear_damping_and_cd_of_a_synthetic_decay():
 
 def test_body_at_rest_stays_at_its_draft(case):
     # released at equilibrium: the SPH buoyancy carries the displaced mass; the issue's bound is
-    # 2 % of the draft (5.6 mm, 0.19 dp here) over half a natural period
+    # 2 % of the draft (5.6 mm, 0.19 dp here) over half a natural period (1.5 mm measured)
     ds, s = _run(case, 0.6, offset=0.0)
     after = s["time"] >= ds.hold
     assert np.max(np.abs(s["heave"][after])) < 0.02 * case.body.draft
@@ -90,13 +92,13 @@ def test_coulomb_pto_above_the_lock_threshold_holds_the_body(case):
 
 def test_energy_books_of_a_damped_decay_close(case):
     # the fluid's work on the body = the PTO's absorbed energy + the body's kinetic and potential
-    # energy change; the core's update makes this exact, so 1e-9 (round-off over 5000 steps) is
+    # energy change; the core's update makes this exact, so 1e-9 (round-off over some 3000 steps) is
     # the bound, far inside the issue's 1 %. The absorbed energy is the damper's B w^2 dt.
     b = 40.0
     ds, s = _run(case, 0.8, offset=0.06, pto=fbody.PtoSpec(damping=b))
     books = fbody.energy_books(s, ds.mass, case.water.gravity, ds.hold)
     assert books["relative_residual"] < 1e-9
-    # the damper takes a good part of the hydrostatic energy K33 z0^2 / 2 = 1.25 J (0.6 J measured)
+    # the damper takes a good part of the hydrostatic energy K33 z0^2 / 2 = 1.25 J (0.64 J measured)
     assert books["absorbed"] > 0.2 * 0.5 * case.hydrostatic_stiffness * 0.06 ** 2
     t, w = s["time"], s["velocity"]
     i = np.flatnonzero(t >= ds.hold)[1:]
@@ -108,7 +110,7 @@ def test_energy_books_of_a_damped_decay_close(case):
 @pytest.mark.slow
 def test_axisymmetric_decay_period_against_bem(case):
     # the natural period of the decay against 2 pi sqrt((m + A33) / K33) with Capytaine's A33 at its
-    # own frequency: within 3 % (measured +0.5 % at D/dp = 10)
+    # own frequency: within 3 % (measured +1.0 % at D/dp = 10)
     from wecpipe.bem import hydro
     from wecpipe.floating.command import bem_period
     ds, s = _run(case, 2.2 * 1.2, offset=0.06)
