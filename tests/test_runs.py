@@ -165,3 +165,59 @@ def test_a_sweep_killed_mid_way_finishes_without_rerunning_its_finished_points(t
     assert again.returncode == 0, again.stderr[-2000:]
     assert again.stderr.count("not repeated") == len(written)
     assert len(json.loads(again.stdout.strip().splitlines()[-1])["runs"]) == 3
+
+
+def test_decay_offsets_on_two_workers_come_back_in_order_and_match_a_run_here(tmp_path):
+    # two decays of the floating cylinder's 2D section (D/dp 7, one natural period: about 7 s
+    # each) on two workers: the table and the runs are in the offsets' order, each decay has its
+    # own file, and the same decay run here (one thread, as on each worker) gives the worker's
+    # heave to 1e-9 (the same arithmetic on one thread; another input moves it by far more)
+    from test_floating import CASE
+    case = tmp_path / "cyl_float.toml"
+    case.write_text(CASE)
+    base = ["decay", str(case), "--dim", "2", "--d-over-dp", "7", "--periods", "1", "--hold", "0.05", "--no-bem",
+            "-q", "--json"]
+    out = tmp_path / "out"
+    par = CliRunner().invoke(cli, [*base, "--offsets", "0.04,-0.04", "--workers", "2", "--out", str(out)])
+    assert par.exit_code == 0, par.output
+    doc = json.loads(par.stdout)
+    dp = 0.3 / 7
+    assert [r["offset"] for r in doc["runs"]] == pytest.approx([dp, -dp], rel=1e-12)   # whole dp, in order
+    assert [r["offset"] for r in doc["table"]] == [r["offset"] for r in doc["runs"]]
+    assert len(list(out.glob("cyl_float_decay_2d_*.h5"))) == 2
+    assert json.loads((out / "cyl_float_decay_offsets_2d_dodp7.json").read_text())["table"] == doc["table"]
+    here = CliRunner().invoke(cli, [*base, "--offsets", "-0.04"])   # one point, in this process
+    assert here.exit_code == 0, here.output
+    one = json.loads(here.stdout)["runs"][0]
+    assert one["final_heave"] == pytest.approx(doc["runs"][1]["final_heave"], rel=1e-9)
+    # the sweep again reads both decays back
+    again = CliRunner().invoke(cli, [*base, "--offsets", "0.04,-0.04", "--out", str(out)])
+    assert again.exit_code == 0 and again.stderr.count("not repeated") == 2
+    for args, field in ((["--offsets", "0.04", "--offset", "0.04"], "--offset and --offsets"),
+                        (["--offsets", "0.04,x"], "--offsets"), (["--offsets", "0,0.04"], "--offsets"),
+                        (["--offsets", "0.04,0.2"], "offset = 0.21")):
+        bad = CliRunner().invoke(cli, [*base, *args, "--out", str(tmp_path / "bad")])
+        assert bad.exit_code == 2 and field in bad.stderr and "Traceback" not in bad.output, (args, bad.output)
+    assert not (tmp_path / "bad").exists()
+
+
+def test_time_domain_runs_on_two_workers_are_the_runs_here(tmp_path, cyl_coeffs):
+    # power-sweep and rao with --method td on two Dask workers: the curves are those of the runs
+    # here bit for bit (each point is one serial Cummins integration, whatever process runs it,
+    # and the radiation kernel is computed here and sent along)
+    from conftest import COARSE_CYLINDER
+    case = tmp_path / "coarse_cylinder.toml"
+    case.write_text(COARSE_CYLINDER)
+    for args, key in ((["power-sweep", str(case), "--pto", "coulomb", "--range", "0:16:9"], "power"),
+                      (["rao", str(case), "--periods", "0.8:2.5:7", "--b-pto", "20"], "rao")):
+        args = [*args, "--method", "td", "--json"]
+        here = CliRunner().invoke(cli, args)
+        par = CliRunner().invoke(cli, [*args, "--workers", "2"])
+        assert here.exit_code == 0 and par.exit_code == 0, par.output
+        a, b = json.loads(here.stdout)["curves"], json.loads(par.stdout)["curves"]
+        assert [c["cd"] for c in a] == [c["cd"] for c in b] == [0.0, 1.5]
+        for ca, cb in zip(a, b):
+            assert ca[key] == cb[key] and ca["kc"] == cb["kc"], args[0]
+        assert "time-domain runs on 2 Dask workers" in par.stderr
+    bad = CliRunner().invoke(cli, ["power-sweep", str(case), "--workers", "2"])
+    assert bad.exit_code == 2 and "--workers / --scheduler with --method fd" in bad.stderr

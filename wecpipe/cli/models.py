@@ -1,12 +1,14 @@
 """The BEM and model commands: bem, rao, power-sweep, timeseries."""
 from __future__ import annotations
 
+import contextlib
 from pathlib import Path
 
 import click
 
 from ..errors import InputError
-from . import _coeffs, _emit_json, _load, _say, bem_option, case_argument, cli, output_options
+from . import (_coeffs, _emit_json, _load, _say, bem_option, case_argument, cli, output_options, sweep_options,
+               sweep_settings)
 
 cd_option = click.option(
     "--cd", default=None,
@@ -75,9 +77,10 @@ def bem(case, periods, export, no_cache, bem_file, out, as_json, verbose):
 @click.option("--periods", default=None, help="START:STOP:N wave periods [s] (default: from the case).")
 @click.option("--b-pto", type=float, default=None, help="Linear PTO damping [N s/m] (default: case pto.damping).")
 @click.option("--method", "methods", default="fd", show_default=True, help="fd, td or fd,td.")
+@sweep_options
 @bem_option
 @output_options
-def rao(case, height, cd, periods, b_pto, methods, bem_file, out, as_json, verbose):
+def rao(case, height, cd, periods, b_pto, methods, workers, scheduler, bem_file, out, as_json, verbose):
     """Heave RAO |xi|/(H/2) against wave period, for Cd = 0 and the given Cd.
 
     Example: wecpipe rao cases/cylinder2.toml --height 0.08 --cd 1.5 --periods 0.6:3:60 --out results/rao
@@ -97,10 +100,13 @@ def rao(case, height, cd, periods, b_pto, methods, bem_file, out, as_json, verbo
     else:
         t0, t1, n = c.waves.rao_period_start, c.waves.rao_period_stop, c.waves.rao_n
     ms = sweeps.parse_methods(methods)
+    sweep = _td_sweep(ms, workers, scheduler)
     cds = sweeps.cd_list(c, cd)
     coeffs = _coeffs(c, bem_file, verbose, as_json)
     coeffs.check_band(2 * np.pi / np.array([t0, t1]))
-    result = sweeps.rao(c, coeffs, height=h, periods=np.linspace(t0, t1, n), pto_damping=b, cds=cds, methods=ms)
+    with _td_runs(sweep):
+        result = sweeps.rao(c, coeffs, height=h, periods=np.linspace(t0, t1, n), pto_damping=b, cds=cds,
+                            methods=ms)
     for line in result["warnings"]:   # on stderr, with --json too (they are also in the JSON)
         click.echo(f"warning: {line}", err=True)
     if out:
@@ -138,6 +144,25 @@ def _write_rao(c, result, out, as_json):
         _say(f"wrote {stem.with_suffix(ext)}", as_json)
 
 
+def _td_sweep(methods, workers, scheduler):
+    """The runs.SweepSettings of --workers / --scheduler, checked: only the time domain has
+    simulations to spread (the frequency domain is solved here either way)."""
+    sweep = sweep_settings(workers, scheduler)
+    if not sweep.in_process and "td" not in methods:
+        raise InputError(f"--workers / --scheduler with --method {','.join(methods)}: only the time domain (td) "
+                         "runs simulations to spread; the frequency domain takes well under a second here")
+    return sweep
+
+
+@contextlib.contextmanager
+def _td_runs(sweep):
+    """The time-domain runs of the block on the Dask workers of `sweep` (none: in this process)."""
+    from ..models import timedomain as td
+    from ..runs import mapper
+    with mapper(sweep) as map_fn, td.runs_mapped_by(map_fn):
+        yield
+
+
 @cli.command("power-sweep")
 @case_argument
 @click.option("--height", type=float, default=None, help="Wave height H [m] (default: case waves.height).")
@@ -148,9 +173,10 @@ def _write_rao(c, result, out, as_json):
 @click.option("--range", "rng", default=None,
               help="START:STOP:N of the PTO setting: damping [N s/m] (linear) or force [N] (Coulomb).")
 @click.option("--method", "methods", default="fd", show_default=True, help="fd, td or fd,td.")
+@sweep_options
 @bem_option
 @output_options
-def power_sweep(case, height, period, pto, cd, rng, methods, bem_file, out, as_json, verbose):
+def power_sweep(case, height, period, pto, cd, rng, methods, workers, scheduler, bem_file, out, as_json, verbose):
     """Mean absorbed power and heave amplitude against PTO damping, with both optima.
 
     Example: wecpipe power-sweep cases/cylinder2.toml --pto coulomb --range 0:16:161 --out results/p
@@ -174,11 +200,13 @@ def power_sweep(case, height, period, pto, cd, rng, methods, bem_file, out, as_j
     else:
         a, b, n = c.pto.coulomb_start, c.pto.coulomb_stop, c.pto.n
     ms = sweeps.parse_methods(methods)
+    sweep = _td_sweep(ms, workers, scheduler)
     cds = sweeps.cd_list(c, cd)
     coeffs = _coeffs(c, bem_file, verbose, as_json)
     coeffs.check_band(2 * np.pi / t)
-    result = sweeps.power_sweep(c, coeffs, height=h, period=t, pto=kind, settings=np.linspace(a, b, n),
-                                cds=cds, methods=ms)
+    with _td_runs(sweep):
+        result = sweeps.power_sweep(c, coeffs, height=h, period=t, pto=kind, settings=np.linspace(a, b, n),
+                                    cds=cds, methods=ms)
     for line in result["warnings"]:   # on stderr, with --json too (they are also in the JSON)
         click.echo(f"warning: {line}", err=True)
     if out:

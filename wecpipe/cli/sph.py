@@ -140,6 +140,9 @@ def body_options(prefix, per, mass_default):
               help="Geometry as forced-heave's --dim (default: case forced_heave.dim).")
 @click.option("--offset", type=float, default=None,
               help="Initial heave above equilibrium [m], rounded to whole dp (default: a quarter of the draft).")
+@click.option("--offsets", default=None, metavar="A,B,...",
+              help="One decay per initial heave [m] (each rounded to whole dp), run as a sweep: a table of "
+                   "natural period, damping and Cd against the offset.")
 @click.option("--dp", type=float, default=None, help="Particle spacing [m].")
 @click.option("--d-over-dp", type=float, default=None, help="Resolution D/dp (default: case forced_heave.d_over_dp).")
 @click.option("--periods", "n_periods", type=int, default=6, show_default=True,
@@ -153,18 +156,24 @@ def body_options(prefix, per, mass_default):
               help="Wall time between checkpoints of the run, with --out (default 600).")
 @click.option("-q", "--quiet", is_flag=True, help="No progress line.")
 @bem_option
+@sweep_options
 @output_options
-def decay(case, dim, offset, dp, d_over_dp, n_periods, b_pto, coulomb, spring, mass, hold, use_bem,
-          checkpoint_every, quiet, bem_file, out, as_json, verbose):
+def decay(case, dim, offset, offsets, dp, d_over_dp, n_periods, b_pto, coulomb, spring, mass, hold, use_bem,
+          checkpoint_every, quiet, bem_file, workers, scheduler, out, as_json, verbose):
     """SPH free heave decay of the floating body (docs/floating.md): natural period, linear
     damping and a Cd from the decay ([DC-1]); PTO as in the time-domain model.
 
     Example: wecpipe decay cases/cylinder2.toml --dim axi --out results/decay
     """
-    from ..floating import command
-    command.command(case, dim=dim, offset=offset, d_over_dp=d_over_dp, dp=dp, n_periods=n_periods, b_pto=b_pto,
-                    coulomb=coulomb, spring=spring, mass=mass, hold=hold, checkpoint_every=checkpoint_every,
-                    use_bem=use_bem, bem_file=bem_file, out=out, as_json=as_json, quiet=quiet)
+    from ..floating import command, sweep
+    options = dict(dim=dim, offset=offset, d_over_dp=d_over_dp, dp=dp, n_periods=n_periods, b_pto=b_pto,
+                   coulomb=coulomb, spring=spring, mass=mass, hold=hold, checkpoint_every=checkpoint_every,
+                   use_bem=use_bem, bem_file=bem_file, out=out, as_json=as_json, quiet=quiet)
+    settings = sweep_settings(workers, scheduler)
+    if offsets is None:
+        command.command(case, **options)   # --workers has nothing to spread in one decay
+    else:
+        sweep.command(case, offsets=offsets, sweep=settings, **options)
 
 
 @cli.command()

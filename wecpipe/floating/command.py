@@ -55,9 +55,23 @@ def _parse_pto(b_pto, coulomb, spring):
     return fbody.PtoSpec(b_pto, coulomb, spring)
 
 
-def command(case_path, *, dim, offset, d_over_dp, dp, n_periods, b_pto, coulomb, spring, mass, hold,
-            checkpoint_every, use_bem, bem_file, out, as_json, quiet):
-    case = load_case(case_path)
+MAX_OFFSETS = 50   # decays in one --offsets sweep
+
+
+def _parse_offsets(text, offset):
+    """--offsets A,B,...: the initial heaves [m] of a sweep (finite, non-zero, at most MAX_OFFSETS)."""
+    if offset is not None:
+        raise InputError("--offset and --offsets: give one of them, not both")
+    try:
+        vals = [float(v) for v in str(text).split(",") if v.strip()]
+    except ValueError:
+        raise InputError(f"--offsets = {text!r}: must be a comma-separated list of numbers [m]") from None
+    if not 1 <= len(vals) <= MAX_OFFSETS or any(not math.isfinite(v) or v == 0.0 for v in vals):
+        raise InputError(f"--offsets = {text!r}: 1 to {MAX_OFFSETS} finite, non-zero numbers [m]")
+    return vals
+
+
+def _check_options(dp, d_over_dp, n_periods, checkpoint_every, mass):
     if dp is not None and d_over_dp is not None:
         raise InputError("--dp and --d-over-dp: give one of them, not both")
     if d_over_dp is not None and not (math.isfinite(d_over_dp) and d_over_dp > 0):
@@ -68,11 +82,35 @@ def command(case_path, *, dim, offset, d_over_dp, dp, n_periods, b_pto, coulomb,
         raise InputError(f"--checkpoint-every = {checkpoint_every!r}: must be a number of seconds >= 1")
     if mass is not None and not (math.isfinite(mass) and mass > 0):
         raise InputError(f"--mass = {mass!r}: must be a finite number > 0 [kg]")
-    pto = _parse_pto(b_pto, coulomb, spring)
+
+
+def prepare(case_path, *, dim, offset, d_over_dp, dp, n_periods, b_pto, coulomb, spring, mass, hold,
+            checkpoint_every, use_bem, bem_file, out, as_json, quiet, offsets=None):
+    """The options checked and every decay set up (one from `offset`, or one per offset of the
+    text `offsets`) before any run starts: (case, set-ups, the set-up's keywords, one()'s keywords)."""
+    case = load_case(case_path)
+    _check_options(dp, d_over_dp, n_periods, checkpoint_every, mass)
+    values = [offset] if offsets is None else _parse_offsets(offsets, offset)
     dim = case.forced_heave.dim if dim is None else dim
-    ds = decay.setup(case, dim=dim if dim == "axi" else int(dim), offset=offset, d_over_dp=d_over_dp, dp=dp,
-                     pto=pto, mass=mass, hold=hold)
-    fs = ds.fs
+    setup_kw = {"dim": dim if dim == "axi" else int(dim), "d_over_dp": d_over_dp, "dp": dp,
+                "pto": _parse_pto(b_pto, coulomb, spring), "mass": mass, "hold": hold}
+    setups = [decay.setup(case, offset=v, **setup_kw) for v in values]
+    run_kw = {"n_periods": n_periods, "checkpoint_every": checkpoint_every, "use_bem": use_bem,
+              "bem_file": bem_file, "out": out, "as_json": as_json, "quiet": quiet}
+    return case, setups, setup_kw, run_kw
+
+
+def command(case_path, **options):
+    """`wecpipe decay` from one offset: run (or read back), report; the result dict."""
+    case, setups, _setup_kw, run_kw = prepare(case_path, **options)
+    result = one(case, setups[0], **run_kw)
+    report(result, run_kw["as_json"])
+    return result
+
+
+def one(case, ds, *, n_periods, checkpoint_every, use_bem, bem_file, out, as_json, quiet):
+    """The decay of set-up `ds`: run (or read back from `out`), analysed and written; the result dict."""
+    fs, pto = ds.fs, ds.pto
     t_end = ds.hold + n_periods * ds.period_estimate
     key = run_key(case, ds, t_end)
     tag = f"{fs.dim_label}{'' if fs.axisymmetric else 'd'}_dodp{case.body.diameter / fs.dp:.4g}_z{ds.offset:+.4g}"
@@ -94,7 +132,6 @@ def command(case_path, *, dim, offset, d_over_dp, dp, n_periods, b_pto, coulomb,
                   case=case.name)
     if out is not None:
         _write(case, ds, series, result, path, as_json)
-    _report(result, as_json)
     return result
 
 
@@ -143,7 +180,7 @@ def _write(case, ds, series, result, path, as_json):
                        fig, lambda m: echo(m, as_json))
 
 
-def _report(r, as_json):
+def report(r, as_json):
     if as_json:
         click.echo(json.dumps(io.to_jsonable(r)))
         return

@@ -253,6 +253,7 @@ def _run_all(case_path, case, setups, run_kw, sweep):
     """Every point of the study (sweep: runs.SweepSettings), in order; the rows of those that
     finished, and a SimulationError naming the others once the rows' files are written."""
     from .. import runs
+    from ..io import records
     points = []
     for kw, fs in setups:
         label = f"D/dp {case.body.diameter / fs.dp:.4g}{point_tag(case, fs)}"
@@ -262,7 +263,7 @@ def _run_all(case_path, case, setups, run_kw, sweep):
         else:
             points.append(runs.Point(label, _point_task, (os.path.abspath(case_path), kw, run_kw), cost=cost))
     outcomes = runs.run_points(points, workers=sweep.workers, scheduler=sweep.scheduler,
-                               watch=(lambda: _running(run_kw["out"])) if run_kw["out"] else None)
+                               watch=(lambda: records.running_lines(run_kw["out"])) if run_kw["out"] else None)
     failed = [o for o in outcomes if not o.ok]
     error = None
     if failed:
@@ -270,14 +271,6 @@ def _run_all(case_path, case, setups, run_kw, sweep):
                                 + "; ".join(f"{o.label}: {o.error}" for o in failed) + ")"
                                 + ("; the others' results are written" if len(failed) < len(outcomes) else ""))
     return [o.value for o in outcomes if o.ok], error
-
-
-def _running(out):
-    """A line per run in progress in `out` (its heartbeat record): simulated time and ETA."""
-    from ..io import records
-    rows = [r for r in records.scan(out) if r["status"] == "running"]
-    return [f"{r['name']}: t = {r['time']:.3g} / {r['t_end']:.3g} s"
-            + (f", ETA {r['eta_s']:.0f} s" if r.get("eta_s") is not None else "") for r in rows]
 
 
 def command(case_path, *, amplitude, period, dp, d_over_dp, alpha, inviscid, b33_source, n_periods, boundary,

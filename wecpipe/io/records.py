@@ -162,3 +162,11 @@ def scan(folder, now=None):
         runs.setdefault(stem, {"name": stem}).update(status="failed", error=doc.get("error"),
                                                      inputs=doc.get("inputs", {}))
     return [runs[k] for k in sorted(runs)]
+
+
+def running_lines(folder):
+    """A line per run in progress in `folder` (its heartbeat record): simulated time and ETA, for
+    a sweep that has had no point finish for a while."""
+    rows = [r for r in scan(folder) if r["status"] == "running"]
+    return [f"{r['name']}: t = {r['time']:.3g} / {r['t_end']:.3g} s"
+            + (f", ETA {r['eta_s']:.0f} s" if r.get("eta_s") is not None else "") for r in rows]

@@ -14,6 +14,9 @@ Ogilvie, T. F. (1964). Recent progress toward the understanding and prediction o
 """
 from __future__ import annotations
 
+import contextlib
+import contextvars
+import os
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
@@ -185,9 +188,29 @@ def analysis_periods(case: Case):
     return max(1, min(10, (tdc.periods - tdc.ramp_periods) // 3))
 
 
+# map_fn(fn, items) -> [fn(*item)] that steady_runs hands its runs to (rao and power-sweep
+# --workers: Dask workers, wecpipe.runs.mapper); None: threads in this process
+_MAP = contextvars.ContextVar("wecpipe_td_map", default=None)
+
+
+@contextlib.contextmanager
+def runs_mapped_by(map_fn):
+    """Within this block steady_runs computes its runs through map_fn (None: in this process)."""
+    token = _MAP.set(map_fn)
+    try:
+        yield
+    finally:
+        _MAP.reset(token)
+
+
+def _steady_point(case, coeffs, omega, height, cd, pto, setting, kernel):
+    return simulate(case, coeffs, omega, height, cd, pto=pto, setting=setting, kernel=kernel)
+
+
 def steady_runs(case, coeffs, omega, height, cd, pto, settings):
-    """Run one simulation per (omega, setting) pair, two threads (the C++ releases the GIL);
-    cd is one drag coefficient or one per point."""
+    """Run one simulation per (omega, setting) pair: on the cores of this machine (the C++
+    releases the GIL), or through the map of runs_mapped_by; cd is one drag coefficient or one
+    per point."""
     omega = np.broadcast_to(np.asarray(omega, float), np.shape(settings))
     settings = np.asarray(settings, float)
     cd = np.broadcast_to(np.asarray(cd, float), settings.shape)
@@ -195,11 +218,14 @@ def steady_runs(case, coeffs, omega, height, cd, pto, settings):
     for w in np.unique(omega):
         kernels[w] = radiation_kernel(coeffs, 2 * np.pi / w / case.time_domain.steps_per_period,
                                       case.time_domain.kernel_duration)
+    items = [(case, coeffs, float(omega.flat[i]), height, float(cd.flat[i]), pto, float(settings.flat[i]),
+              kernels[omega.flat[i]]) for i in range(settings.size)]
+    map_fn = _MAP.get()
+    if map_fn is not None:
+        return map_fn(_steady_point, items)
 
     def one(i):
-        return simulate(case, coeffs, float(omega.flat[i]), height, float(cd.flat[i]), pto=pto,
-                        setting=float(settings.flat[i]), kernel=kernels[omega.flat[i]])
-    import os
+        return _steady_point(*items[i])
     with ThreadPoolExecutor(max_workers=min(os.cpu_count() or 1, 8)) as ex:
         return list(ex.map(one, range(settings.size)))
 

@@ -215,3 +215,34 @@ def _collect(fut, label):
     _echo_captured(out, sys.stdout)
     _echo_captured(err, sys.stderr)
     return Outcome(label, value)
+
+
+def _chunk(fn, items):
+    """What one task of a mapped call runs on a worker: fn(*item) for each item, in order."""
+    return [fn(*item) for item in items]
+
+
+@contextlib.contextmanager
+def mapper(settings: SweepSettings, chunks_per_worker=4):
+    """For a command whose many short runs are spread over Dask workers (the time-domain runs of
+    rao and power-sweep): yields map_fn(fn, items) -> [fn(*item) for item in items], computed in
+    about chunks_per_worker tasks per worker on one client kept for the command; None in
+    process. A task that fails is retried once; a second failure raises here."""
+    if settings.in_process:
+        yield None
+        return
+    with _client(settings.workers, settings.scheduler) as client:
+        hosts = _per_host(client)
+        n_workers, n_on_host = sum(hosts.values()) or 1, max(hosts.values()) if hosts else 1
+        print(f"sweep: time-domain runs on {n_workers} Dask workers", file=sys.stderr)
+
+        def map_fn(fn, items):
+            n = max(1, min(len(items), chunks_per_worker * n_workers))
+            bounds = [round(k * len(items) / n) for k in range(n + 1)]
+            futures = [client.submit(_remote_call, _chunk, (fn, items[a:b]), {}, n_on_host, retries=RETRIES,
+                                     pure=False) for a, b in zip(bounds[:-1], bounds[1:]) if b > a]
+            out = []
+            for value, _out, _err in client.gather(futures):
+                out.extend(value)
+            return out
+        yield map_fn
