@@ -118,6 +118,10 @@ def test_timeseries_writes_files(case_file, tmp_path):
     (["rao", "{bad}"], "body.diameter = -0.3: must be >= 0.001"),
     (["rao", "/no/such.toml"], "no such case file"),
     (["power-sweep", "{case}", "--method", "cfd"], "--method = 'cfd'"),
+    (["power-sweep", "{case}", "--height", "1e300"], "--height = 1e+300: must be a finite number > 0 and <= 100 [m]"),
+    # refused before the series are allocated: 100000 runs of 30 x 200 steps would hold 53 GB
+    (["rao", "{case}", "--method", "td", "--periods", "0.8:2.5:100000"], "100000 time-domain runs of 6000 steps"),
+    (["timeseries", "{case}", "--periods", "100000000"], "would hold about 1.76e+03 GB of series"),
 ])
 def test_bad_input_one_line_exit_2(case_file, tmp_path, args, match):
     bad = tmp_path / "bad.toml"

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import contextlib
+import math
 from pathlib import Path
 
 import click
@@ -9,6 +10,19 @@ import click
 from ..errors import InputError
 from . import (_coeffs, _emit_json, _load, _say, bem_option, case_argument, cli, output_options, sweep_options,
                sweep_settings)
+
+# the case's own ranges for these fields (wecpipe.cases: waves.height, waves.period, pto.damping)
+HEIGHT, PERIOD, SETTING = (0.0, 100.0, "m"), (0.0, 1e3, "s"), (0.0, 1e12, "")
+
+
+def _number(option, v, bounds, *, zero=False):
+    """An option's value within (lo, hi] ([lo, hi] with zero): the case file's range for the field."""
+    lo, hi, unit = bounds
+    if not (math.isfinite(v) and (v >= lo if zero else v > lo) and v <= hi):
+        raise InputError(f"{option} = {v:g}: must be a finite number {'>=' if zero else '>'} {lo:g} and <= {hi:g}"
+                         + (f" [{unit}]" if unit else ""))
+    return v
+
 
 cd_option = click.option(
     "--cd", default=None,
@@ -90,11 +104,8 @@ def rao(case, height, cd, periods, b_pto, methods, workers, scheduler, bem_file,
     from ..casefields import parse_range
     c = _load(case)
     h = c.waves.height if height is None else height
-    if not (np.isfinite(h) and h > 0):
-        raise InputError(f"--height = {h:g}: must be a finite number > 0 [m]")
-    b = c.pto.damping if b_pto is None else b_pto
-    if not (np.isfinite(b) and b >= 0):
-        raise InputError(f"--b-pto = {b:g}: must be a finite number >= 0 [N s/m]")
+    _number("--height", h, HEIGHT)
+    b = _number("--b-pto", c.pto.damping if b_pto is None else b_pto, SETTING[:2] + ("N s/m",), zero=True)
     if periods is not None:
         t0, t1, n = parse_range(periods, "--periods", unit="s", positive=True)
     else:
@@ -187,10 +198,8 @@ def power_sweep(case, height, period, pto, cd, rng, methods, workers, scheduler,
     c = _load(case)
     h = c.waves.height if height is None else height
     t = c.waves.period if period is None else period
-    if not (np.isfinite(h) and h > 0):
-        raise InputError(f"--height = {h:g}: must be a finite number > 0 [m]")
-    if not (np.isfinite(t) and t > 0):
-        raise InputError(f"--period = {t:g}: must be a finite number > 0 [s]")
+    _number("--height", h, HEIGHT)
+    _number("--period", t, PERIOD)
     kind = pto or c.pto.kind
     unit = "N s/m" if kind == "linear" else "N"
     if rng is not None:
@@ -279,14 +288,14 @@ def timeseries(case, height, period, pto, b_pto, cd, n_periods, bem_file, out, a
     b = c.pto.damping if b_pto is None else b_pto
     table, cdv = sweeps.parse_cd(c, cd)
     cdv = c.body.drag_coefficient if cdv is None else cdv
-    for name, val, lo in (("--height", h, 0.0), ("--period", t, 0.0)):
-        if not (np.isfinite(val) and val > lo):
-            raise InputError(f"{name} = {val:g}: must be a finite number > 0")
-    if not (np.isfinite(b) and b >= 0):
-        raise InputError(f"--b-pto = {b:g}: must be a finite number >= 0")
+    _number("--height", h, HEIGHT)
+    _number("--period", t, PERIOD)
+    _number("--b-pto", b, SETTING[:2] + ("N s/m" if kind == "linear" else "N",), zero=True)
     if n_periods is not None and n_periods <= c.time_domain.ramp_periods + 2:
         raise InputError(f"--periods = {n_periods}: must exceed time_domain.ramp_periods + 2 = "
                          f"{c.time_domain.ramp_periods + 2}")
+    from ..models import timedomain as td
+    td.check_budget(c, 1, n_periods)
     coeffs = _coeffs(c, bem_file, verbose, as_json)
     coeffs.check_band(2 * np.pi / t)
     result, models, ts = models_series.timeseries(c, coeffs, height=h, period=t, pto=kind, setting=b, cd=cdv,

@@ -23,6 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import freqdomain as fd
+from ..casefields import CaseError
 from ..cases import Case
 from ..bem.hydro import HydroCoefficients
 
@@ -188,6 +189,23 @@ def analysis_periods(case: Case):
     return max(1, min(10, (tdc.periods - tdc.ramp_periods) // 3))
 
 
+# the series of the runs a command holds at once (9 arrays of float64 a step, and the wave inputs):
+# beyond MAX_SERIES_BYTES the command is refused before anything is allocated
+SERIES_BYTES_PER_STEP = 11 * 8
+MAX_SERIES_BYTES = 4e9
+
+
+def check_budget(case, n_runs, periods=None):
+    """Refuse n_runs time-domain runs (of `periods`, default time_domain.periods) whose series
+    would not fit in MAX_SERIES_BYTES, with a one-line CaseError naming the fields."""
+    steps = (case.time_domain.periods if periods is None else int(periods)) * case.time_domain.steps_per_period
+    need = float(n_runs) * steps * SERIES_BYTES_PER_STEP
+    if need > MAX_SERIES_BYTES:
+        raise CaseError(f"{n_runs} time-domain run{'s' if n_runs != 1 else ''} of {steps} steps (periods x "
+                        f"time_domain.steps_per_period) would hold about {need / 1e9:.3g} GB of series, more than "
+                        f"{MAX_SERIES_BYTES / 1e9:g} GB: ask for fewer points or periods")
+
+
 # map_fn(fn, items) -> [fn(*item)] that steady_runs hands its runs to (rao and power-sweep
 # --workers: Dask workers, wecpipe.runs.mapper); None: threads in this process
 _MAP = contextvars.ContextVar("wecpipe_td_map", default=None)
@@ -211,6 +229,7 @@ def steady_runs(case, coeffs, omega, height, cd, pto, settings):
     """Run one simulation per (omega, setting) pair: on the cores of this machine (the C++
     releases the GIL), or through the map of runs_mapped_by; cd is one drag coefficient or one
     per point."""
+    check_budget(case, int(np.size(settings)))
     omega = np.broadcast_to(np.asarray(omega, float), np.shape(settings))
     settings = np.asarray(settings, float)
     cd = np.broadcast_to(np.asarray(cd, float), settings.shape)

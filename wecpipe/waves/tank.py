@@ -80,9 +80,10 @@ def setup(case: Case, *, height=None, period=None, dp=None, h_over_dp=None, peri
     absorption = w.absorption if absorption is None else bool(absorption)
     H = w.height if height is None else float(height)
     T = w.period if period is None else float(period)
-    for name, v in (("height", H), ("period", T)):
-        if not (math.isfinite(v) and v > 0):
-            raise CaseError(f"{name} = {v!r}: must be a finite number > 0")
+    # the case file's ranges for waves.height and a period (wecpipe.cases)
+    for name, v, lo, hi, unit in (("height", H, 0.0, 100.0, "m"), ("period", T, 1e-3, 1e3, "s")):
+        if not (math.isfinite(v) and lo < v <= hi):
+            raise CaseError(f"{name} = {v!r}: must be a finite number > {lo:g} and <= {hi:g} [{unit}]")
     if not math.isfinite(case.water.depth):
         raise CaseError("water.depth = inf: a wave flume needs a finite depth")
     if dp is None:
@@ -92,6 +93,9 @@ def setup(case: Case, *, height=None, period=None, dp=None, h_over_dp=None, peri
         dp = H / n
     if not (math.isfinite(dp) and dp > 0):
         raise CaseError(f"dp = {dp!r}: must be a finite number > 0 [m]")
+    if not 1 <= H / dp <= 200:   # the range of h_over_dp: the wave height from 1 to 200 spacings
+        raise CaseError(f"dp = {dp:g} m: gives H/dp = {H / dp:.3g}; must be from {H / 200:.3g} to {H:.3g} m "
+                        f"(H/dp from 1 to 200)")
     depth = max(round(case.water.depth / dp), 4) * dp
     omega = 2 * math.pi / T
     stroke, k, *_ = theory.piston_motion(H, T, depth, g, T)
@@ -102,7 +106,7 @@ def setup(case: Case, *, height=None, period=None, dp=None, h_over_dp=None, peri
     x_body = round(BODY_WAVELENGTHS * lam / dp) * dp   # on a lattice line: the body sits symmetric in it
     beach0 = x_body + CLEAR_WAVELENGTHS * lam
     length = math.ceil((beach0 + BEACH_WAVELENGTHS * lam) / dp) * dp
-    n_est = length * depth / dp ** 2
+    n_est = (length / dp) * (depth / dp)   # not / dp ** 2: that underflows to 0 for a tiny dp
     if n_est > MAX_PARTICLES:
         raise CaseError(f"the flume would hold about {n_est:.3g} particles (length {length:.3g} m, depth "
                         f"{depth:.3g} m, dp = {dp:.3g} m): more than {MAX_PARTICLES:.0e}; coarsen dp")
