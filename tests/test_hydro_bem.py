@@ -48,6 +48,12 @@ def test_haskind_finite_depth():
     bh = haskind_damping(c.omega, np.abs(c.excitation), 1000.0, 9.81, 0.6)
     sel = c.radiation_damping > 0.05 * c.radiation_damping.max()
     np.testing.assert_allclose(c.radiation_damping[sel], bh[sel], rtol=0.05)
+    # a second solve of the same case, not from the cache, gives the same coefficients bit for bit:
+    # Capytaine's finite-depth Prony fit draws random numbers, seeded by hydro (unseeded, A33
+    # moved by 1e-4 between two solves of this case, and by up to 3e-4 for cylinder2, measured)
+    again, _ = hydro.bem(case, use_cache=False)
+    for k in ("added_mass", "radiation_damping", "excitation"):
+        assert np.array_equal(getattr(again, k), getattr(c, k)), k
 
 
 def test_convention_long_wave_excitation(cyl_case, cyl_coeffs):

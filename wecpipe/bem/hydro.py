@@ -28,7 +28,8 @@ import numpy as np
 from ..cases import Case
 from ..errors import ConvergenceError, InputError
 
-BEM_FORMAT_VERSION = 1   # bump when the mesh or solve recipe changes: invalidates the cache
+BEM_FORMAT_VERSION = 2   # bump when the mesh or solve recipe changes: invalidates the cache (2: seeded Prony fit)
+PRONY_SEED = 0           # seed of Capytaine's finite-depth Prony fit (_reproducible_prony)
 
 
 class BemFileError(InputError):
@@ -154,6 +155,28 @@ def solve_grid(case: Case) -> np.ndarray:
     return np.linspace(case.bem.omega_min, case.bem.omega_max, case.bem.n_omega)
 
 
+@contextlib.contextmanager
+def _reproducible_prony():
+    """Capytaine (3.0) fits the finite-depth Green function's exponential (Prony) decomposition
+    on points whose range it stretches by a random 0-1 %, from an unseeded module-level
+    generator, so two solves of one finite-depth case differed by up to 3e-4 in A33. The
+    generator is seeded for the solve: the coefficients are then a function of the case alone.
+    Infinite depth does not use it."""
+    try:
+        from capytaine.tools import prony_decomposition as prony
+    except ImportError:   # a Capytaine without the Python fit: nothing random to seed
+        yield
+        return
+    old = getattr(prony, "RNG", None)
+    if old is not None:
+        prony.RNG = np.random.default_rng(PRONY_SEED)
+    try:
+        yield
+    finally:
+        if old is not None:
+            prony.RNG = old
+
+
 def solve_bem(case: Case, *, progress=None):
     """Solve radiation and diffraction with Capytaine. Returns the assembled
     Capytaine dataset (exp(-i omega t) convention, as Capytaine writes it)."""
@@ -176,7 +199,7 @@ def solve_bem(case: Case, *, progress=None):
     solver = cpt.BEMSolver()
     # Capytaine's progress bar prints to sys.stdout; progress belongs on stderr (stdout carries
     # the CLI's --json)
-    with contextlib.redirect_stdout(sys.stderr):
+    with contextlib.redirect_stdout(sys.stderr), _reproducible_prony():
         results = solver.solve_all(problems, progress_bar=bool(progress))
     ds = cpt.assemble_dataset(results)
     ds.attrs["wecpipe_case"] = case.name
