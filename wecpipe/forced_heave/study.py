@@ -126,7 +126,8 @@ def _announce(case, fs, periods, b33_bem, as_json):
     if fs.refinement:
         echo("  " + refined.describe(fs), as_json)
         echo("  warning: two resolution levels are experimental (docs/refinement.md): on cylinder2's "
-             "axisymmetric run B33 came within 1 % and A33 within 5 % of the uniform fine run; a wave that "
+             "axisymmetric run at D/dp 24 B33 came within 1 % and A33 within 5 % of the uniform fine run, "
+             "but at D/dp 50 Cd came 18 % high with seven times the per-period spread; a wave that "
              "crosses the box's edges is carried less well than on one level", as_json)
     bad = {k: v for k, v in fs.offsets.items() if v > 0.25}
     if bad:
