@@ -123,7 +123,7 @@ def test_axisymmetric_decay_period_against_bem(case):
     assert books["relative_residual"] < 1e-9 and abs(books["absorbed"]) < 1e-9
 
 
-def test_decay_command_writes_reads_back_and_rejects_bad_input(case, tmp_path):
+def test_decay_command_writes_reads_back_and_rejects_bad_input(case, tmp_path, monkeypatch):
     path = tmp_path / "c.toml"
     path.write_text(CASE)
     r = CliRunner().invoke(cli, ["decay", str(path), "--dim", "axi", "--offset", "0.2"])
@@ -147,6 +147,14 @@ def test_decay_command_writes_reads_back_and_rejects_bad_input(case, tmp_path):
     # the file carries the run key, so a run with another input (periods, PTO, mass) is another
     # file and does not overwrite this one
     assert [p.stem.endswith("_" + first["run_key"][:8]) for p in out.glob("*.h5")] == [True]
+    # a fit whose quadratic damping came out negative is reported, not passed off as a Cd
+    from types import SimpleNamespace
+    fit = SimpleNamespace(damped_period=1.2, natural_period=1.2, zeta=0.1, equilibrium=0.0, b_linear=50.0,
+                          drag_coefficient=-20.0, intercept=0.0, slope=0.0, residual=0.0, kc_range=(0.1, 0.3),
+                          extrema=np.array([[0.1, 0.06], [0.7, -0.04], [1.3, 0.03], [1.9, -0.02]]))
+    monkeypatch.setattr(decay, "fit_decay", lambda *a, **k: fit)
+    r = CliRunner().invoke(cli, args)
+    assert r.exit_code == 0 and "the Cd from the decay is negative (-20)" in r.stderr, r.output
 
 
 def test_a_resumed_decay_follows_the_uninterrupted_one(case, tmp_path):

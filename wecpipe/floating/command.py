@@ -163,6 +163,10 @@ def _analyse(case, ds, s, use_bem, bem_file, as_json):
                    decrement_fit={"intercept": fit.intercept, "slope": fit.slope, "rms_residual": fit.residual},
                    kc_range=list(fit.kc_range), extrema=fit.extrema.tolist(),
                    added_mass=ds.stiffness / (2 * math.pi / fit.natural_period) ** 2 - ds.mass)
+        if fit.drag_coefficient < 0:   # [DC-1]'s quadratic term below what this decay resolves
+            echo(f"  warning: the Cd from the decay is negative ({fit.drag_coefficient:.3g}): the decay from "
+                 f"{abs(ds.offset) / fs.dp:.3g} dp (KC {fit.kc_range[0]:.2g} to {fit.kc_range[1]:.2g}) does not "
+                 "resolve the quadratic damping; start from a larger offset or at a finer dp", as_json)
     out["bem"] = None
     if use_bem and fs.three_dimensional_force:
         from ..bem import hydro
