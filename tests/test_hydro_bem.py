@@ -3,10 +3,13 @@ import math
 
 import numpy as np
 import pytest
+from click.testing import CliRunner
 
 from wecpipe.models import freqdomain as fd
 from wecpipe.bem import hydro
+from wecpipe.casefields import CaseError
 from wecpipe.cases import parse_case
+from wecpipe.cli import cli
 from wecpipe.errors import InputError
 
 from conftest import COARSE_CYLINDER
@@ -251,3 +254,25 @@ def test_non_finite_coefficients_are_never_cached_nor_read_back(cyl_case, cyl_nc
         hydro.bem(case)
     with pytest.raises(InputError, match=r"water.gravity = 1e\+300: must be <= 100"):
         parse_case(COARSE_CYLINDER.replace("[water]", "[water]\ngravity = 1e300"), "g.toml")
+
+
+def test_a_mesh_too_fine_for_memory_is_refused_before_it_is_built(cyl_case, tmp_path):
+    # the estimate is body_mesh's own count on the body and within 20 % on the lid (cylinder2 at
+    # 0.02 m: 1104 and 193 panels, estimated 1104 and 177); a panel size of 0.1 mm would make
+    # about 1e6 panels: refused before any mesh is built, with the field named, exit 2 by the CLI
+    import dataclasses
+    import time
+    from wecpipe.cases import load_case
+    c2 = load_case("cases/cylinder2.toml")
+    mesh, lid = hydro.body_mesh(c2)
+    body, lid_est = hydro.panel_estimate(c2)
+    assert body == mesh.nb_faces and abs(lid_est / lid.nb_faces - 1) < 0.2
+    fine = dataclasses.replace(cyl_case, bem=dataclasses.replace(cyl_case.bem, panel_size=1e-4))
+    t0 = time.perf_counter()
+    with pytest.raises(CaseError, match=r"bem.panel_size = 0.0001 m: about \d+ panels"):
+        hydro.solve_bem(fine)
+    assert time.perf_counter() - t0 < 5.0
+    path = tmp_path / "fine.toml"
+    path.write_text(COARSE_CYLINDER.replace("panel_size = 0.05", "panel_size = 0.0001"))
+    r = CliRunner().invoke(cli, ["bem", str(path), "--no-cache"])
+    assert r.exit_code == 2 and "bem.panel_size" in r.stderr and "Traceback" not in r.output

@@ -26,6 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from ..cases import Case
+from ..casefields import CaseError
 from ..errors import ConvergenceError, InputError
 
 BEM_FORMAT_VERSION = 2   # bump when the mesh or solve recipe changes: invalidates the cache (2: seeded Prony fit)
@@ -123,6 +124,36 @@ def body_mesh(case: Case):
     return mesh, lid
 
 
+MAX_BEM_BYTES = 8e9   # Capytaine's dense matrices (two N x N complex and a factorisation): beyond, refuse
+
+
+def panel_estimate(case: Case):
+    """(body panels, lid panels) that body_mesh would make, without making them: the body's count
+    is body_mesh's own (exact), the lid's about 1.25 pi r^2 / panel_size^2 (Capytaine's lid
+    mesher: within 20 % on the shipped cases, above it on coarser meshes)."""
+    b, ps = case.body, case.bem.panel_size
+    r = b.radius
+    if b.shape == "cylinder":
+        body = max(16, math.ceil(2 * math.pi * r / ps)) * (max(2, math.ceil(r / ps)) + max(2, math.ceil(b.draft / ps)))
+    else:
+        body = max(16, 2 * math.ceil(math.pi * r / ps / 2)) * max(16, math.ceil(2 * math.pi * r / ps)) // 2
+    lid = math.ceil(1.25 * math.pi * r * r / ps ** 2) if case.bem.lid else 0
+    return body, lid
+
+
+def check_bem_size(case: Case):
+    """Refuse, with a one-line CaseError, a mesh whose dense BEM matrices would not fit in
+    MAX_BEM_BYTES (48 bytes per pair of panels), before any mesh is built."""
+    body, lid = panel_estimate(case)
+    n = body + lid
+    need = 48.0 * n * n
+    if need > MAX_BEM_BYTES:
+        ps_min = case.bem.panel_size * math.sqrt(need / MAX_BEM_BYTES)
+        raise CaseError(f"bem.panel_size = {case.bem.panel_size:g} m: about {n} panels ({body} on the body, {lid} "
+                        f"on the lid), whose BEM matrices need about {need / 1e9:.3g} GB, more than "
+                        f"{MAX_BEM_BYTES / 1e9:g} GB; coarsen bem.panel_size (to about {ps_min:.2g} m or more)")
+
+
 def cache_dir() -> Path:
     d = os.environ.get("WECPIPE_CACHE")
     return Path(d) if d else Path.home() / ".cache" / "wecpipe"
@@ -185,6 +216,7 @@ def solve_bem(case: Case, *, progress=None):
     # frequencies) stay. Not cpt.set_logging: that replaces the root logger's handlers with one
     # that prints to stdout, where the CLI's --json goes (cli._log_to_stderr).
     logging.getLogger("capytaine").setLevel(logging.WARNING)
+    check_bem_size(case)
     mesh, lid = body_mesh(case)
     b = case.body
     zc = -0.5 * b.draft if b.shape == "cylinder" else -3.0 / 8.0 * b.radius
