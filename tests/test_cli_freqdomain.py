@@ -1,6 +1,7 @@
 """CLI: rao, power-sweep, bem, timeseries as a user runs them (CliRunner), JSON contract, errors."""
 import json
 import os
+from pathlib import Path
 import subprocess
 import sys
 
@@ -168,3 +169,32 @@ def test_a_heave_beyond_the_draft_is_flagged(case_file):
     flagged = [w for w in d["warnings"] if "exceeds the draft 0.28 m" in w]
     assert len(flagged) == 1 and flagged[0].startswith("fd with Cd = 0:")
     assert "exceeds the draft" in r.stderr
+
+
+def test_an_out_folder_that_cannot_be_made_is_refused_before_anything_runs(case_file, tmp_path):
+    # under a file, or where the file system refuses a folder: one line at option parsing, exit 2,
+    # and the trial folder the check makes in the nearest existing one is gone again
+    blocker = tmp_path / "a_file"
+    blocker.write_text("x")
+    for out, why in ((blocker / "sub", "is not a folder"), (Path("/proc/wecpipe_out"), "cannot be made here")):
+        r = run(["power-sweep", case_file, "--out", out])
+        assert r.exit_code == 2 and "--out" in r.stderr and why in r.stderr, r.output
+        assert len(r.stderr.strip().splitlines()) == 1 and "Traceback" not in r.output
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a_file", "coarse_cylinder.toml"]
+    ok = tmp_path / "new" / "deeper"
+    assert run(["power-sweep", case_file, "--range", "0:100:5", "--out", ok]).exit_code == 0
+    assert (ok / "coarse_cylinder_power_linear.h5").exists()
+
+
+def test_a_write_the_file_system_refuses_mid_run_is_one_line_and_exit_1(case_file, tmp_path, monkeypatch):
+    # a full disk or a folder removed under a running command: the OS error in one line, status 1
+    import errno
+    from wecpipe import io
+
+    def full(path, *a, **k):
+        raise OSError(errno.ENOSPC, "No space left on device", str(path))
+    monkeypatch.setattr(io, "write_hdf5", full)
+    r = run(["power-sweep", case_file, "--range", "0:100:5", "--out", tmp_path / "o"])
+    errors = [line for line in r.stderr.splitlines() if line.startswith("Error:")]   # after the model's warnings
+    assert r.exit_code == 1 and len(errors) == 1 and "Traceback" not in r.output
+    assert "power_linear.h5: No space left on device" in errors[0]

@@ -7,6 +7,7 @@ from __future__ import annotations
 import json
 import logging
 import sys
+import tempfile
 from pathlib import Path
 
 import click
@@ -30,6 +31,10 @@ class _Group(click.Group):
             ctx.exit(2)
         except (ConvergenceError, SimulationError) as exc:
             click.echo(f"Error: {exc}", err=True)
+            ctx.exit(1)
+        except OSError as exc:   # the file system refused a write mid-run (full, removed, read-only)
+            where = f"{exc.filename}: " if exc.filename else ""
+            click.echo(f"Error: {where}{exc.strerror or exc}", err=True)
             ctx.exit(1)
         except KeyboardInterrupt:
             click.echo("Interrupted: finished results are on disk, nothing half-written.", err=True)
@@ -81,12 +86,21 @@ def case_argument(f):
 
 
 def out_path(ctx, param, value):
-    """--out: a folder; an empty value is refused (it would write into the current folder)."""
+    """--out: a folder that exists or can be made; an empty value is refused (it would write into
+    the current folder). Nothing is created here: a folder is tried in the nearest existing one."""
     if value is None:
         return None
     if not str(value).strip():
         raise click.BadParameter("an empty path: give the folder for the results", param=param)
-    return Path(value)
+    path = Path(value)
+    base = next((p for p in (path, *path.parents) if p.exists()), Path("."))
+    try:
+        if not base.is_dir():
+            raise NotADirectoryError(f"{base} is not a folder")
+        Path(tempfile.mkdtemp(prefix=".wecpipe-", dir=base)).rmdir()
+    except OSError as exc:
+        raise click.BadParameter(f"{value!r} cannot be made here: {exc.strerror or exc}", param=param) from None
+    return path
 
 
 def output_options(f):
