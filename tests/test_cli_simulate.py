@@ -1,5 +1,6 @@
 """`wecpipe simulate` as a user runs it: files, layout, gauges, and bad input."""
 import json
+import os
 from pathlib import Path
 
 import h5py
@@ -178,6 +179,47 @@ def test_a_run_killed_in_its_first_segment_resumes_from_its_temporary_file(tmp_p
         t = f["series/time"][:]
         # no gauge sample lost or repeated: one at the first step past each multiple of 0.005 s
         # (steps of about 5e-5 s), so each within a fifth of the interval of its multiple
+        assert len(t) == 201 and np.all(np.diff(t) > 0) and np.abs(t - np.arange(201) * 0.005).max() < 0.001
+        assert np.isfinite(f["series/p"][:]).all()
+    assert sorted(x.name for x in out.iterdir()) == [".tiny.lock", "tiny.h5"]
+
+
+def test_a_run_killed_again_and_again_at_random_moments_resumes_to_a_whole_record(tmp_path):
+    # SIGKILL three times at moments drawn from a seeded generator (the .part grown by 1.3 to 6
+    # times over its size at that attempt's start, polled every 10 ms, so a kill can fall inside
+    # a snapshot's write), each attempt after the first a --resume: the last --resume finishes
+    # with every snapshot and an unbroken gauge series, as one uninterrupted run (WECPIPE_KILL_SEED
+    # draws other moments; seeds 1 to 7 pass)
+    import signal
+    import subprocess
+    import sys
+    import time
+    case = tmp_path / "tiny.toml"
+    case.write_text(TINY.replace("end_time = 0.05", "end_time = 1.0").replace("dp = 0.025", "dp = 0.0125"))
+    out = tmp_path / "o"
+    cmd = [sys.executable, "-m", "wecpipe.cli", "simulate", str(case), "--out", str(out), "-q", "--no-vtk"]
+    part, kills = out / ".tiny.h5.part", 0
+    for i, grow in enumerate(np.random.default_rng(int(os.environ.get("WECPIPE_KILL_SEED", 7))).uniform(1.3, 6.0, 3)):
+        p = subprocess.Popen(cmd + (["--resume"] if i else []), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        start, t0 = (part.stat().st_size if part.exists() else 0), time.monotonic()
+        while p.poll() is None and time.monotonic() - t0 < 120:
+            size = part.stat().st_size if part.exists() else 0
+            if size and size > grow * max(start, 1):
+                if start or size > grow * 2 ** 14:   # a first attempt waits for some snapshots
+                    break
+            time.sleep(0.01)
+        if p.poll() is not None:
+            break
+        p.send_signal(signal.SIGKILL)
+        p.wait()
+        kills += 1
+    assert kills >= 2, "the runs ended before they could be killed"
+    if not (out / "tiny.h5").exists():
+        r = subprocess.run([*cmd, "--resume"], capture_output=True, text=True)
+        assert r.returncode == 0, r.stderr[-1000:]
+    with h5py.File(out / "tiny.h5") as f:
+        assert "result" in f and len(f["snapshots"]) == 41
+        t = f["series/time"][:]
         assert len(t) == 201 and np.all(np.diff(t) > 0) and np.abs(t - np.arange(201) * 0.005).max() < 0.001
         assert np.isfinite(f["series/p"][:]).all()
     assert sorted(x.name for x in out.iterdir()) == [".tiny.lock", "tiny.h5"]
