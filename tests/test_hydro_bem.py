@@ -258,7 +258,7 @@ def test_non_finite_coefficients_are_never_cached_nor_read_back(cyl_case, cyl_nc
 
 def test_a_mesh_too_fine_for_memory_is_refused_before_it_is_built(cyl_case, tmp_path):
     # the estimate is body_mesh's own count on the body and within 20 % on the lid (cylinder2 at
-    # 0.02 m: 1104 and 193 panels, estimated 1104 and 177); a panel size of 0.1 mm would make
+    # 0.02 m: 1104 and 193 panels, estimated 1104 and 221); a panel size of 0.1 mm would make
     # about 1e6 panels: refused before any mesh is built, with the field named, exit 2 by the CLI
     import dataclasses
     import time

@@ -16,6 +16,11 @@ DIFFUSION = {"none": 0, "molteni": 1, "fourtakas": 2}
 AXI_MOMENTUM = {"ring": 0, "blend": 1, "area": 2, "ring_uncorrected": 3}
 WALL_FORCE = {"pair": 0, "normal": 1}
 
+# physical ranges shared by the case fields and the command-line options that override them
+MAX_HEIGHT = 100.0          # a wave height [m]
+MIN_PERIOD, MAX_PERIOD = 1e-3, 1e3   # a wave or forcing period [s] (MIN_PERIOD where a solver needs one)
+MAX_SETTING = 1e12          # a PTO damping [N s/m] or force [N]
+
 
 def finite_number(x) -> bool:
     """A TOML number (not a boolean) that is a finite float: not nan or inf, nor an integer

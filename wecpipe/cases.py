@@ -13,7 +13,8 @@ from dataclasses import dataclass, fields, asdict
 from pathlib import Path
 from typing import Any
 
-from .casefields import AXI_MOMENTUM, WALL_FORCE, CaseError, _Section
+from .casefields import (AXI_MOMENTUM, MAX_HEIGHT, MAX_PERIOD, MAX_SETTING, MIN_PERIOD, WALL_FORCE, CaseError,
+                         _Section)
 from .errors import InputError, check_name
 
 
@@ -291,10 +292,10 @@ def _waves(fname, raw, body, bem):
     """[waves]: the regular wave, the RAO's periods, the SPH tank's numerics."""
     s = _Section(fname, "waves", raw.get("waves"))
     t_lo, t_hi = 2 * math.pi / bem.omega_max, 2 * math.pi / bem.omega_min
-    height = s.number("height", 0.1 * body.diameter, gt=0, le=100, unit="m")
-    period = s.number("period", math.sqrt(t_lo * t_hi), gt=0, le=1e3, unit="s")
-    rs = s.number("rao_period_start", t_lo * 1.0001, gt=0, le=1e3, unit="s")
-    re_ = s.number("rao_period_stop", t_hi * 0.9999, gt=0, le=1e3, unit="s")
+    height = s.number("height", 0.1 * body.diameter, gt=0, le=MAX_HEIGHT, unit="m")
+    period = s.number("period", math.sqrt(t_lo * t_hi), gt=0, le=MAX_PERIOD, unit="s")
+    rs = s.number("rao_period_start", t_lo * 1.0001, gt=0, le=MAX_PERIOD, unit="s")
+    re_ = s.number("rao_period_stop", t_hi * 0.9999, gt=0, le=MAX_PERIOD, unit="s")
     if re_ <= rs:
         raise s._err("rao_period_stop", re_, f"must be > waves.rao_period_start = {rs:g} [s]")
     rn = s.integer("rao_n", 60, ge=2, le=100000)
@@ -311,14 +312,14 @@ def _pto(fname, raw, water, body, waves):
     """[pto]: the PTO and the ranges of the power sweeps."""
     s = _Section(fname, "pto", raw.get("pto"))
     kind = s.choice("kind", "linear", ("linear", "coulomb"))
-    damping = s.number("damping", 0.0, ge=0, le=1e12, unit="N s/m")
+    damping = s.number("damping", 0.0, ge=0, le=MAX_SETTING, unit="N s/m")
     k33 = water.density * water.gravity * math.pi * body.diameter ** 2 / 4
     b_scale = 2.0 * math.sqrt(k33 * 2 * body.mass)   # critical damping of m + A ~ 2m
-    ls = s.number("linear_start", 0.0, ge=0, le=1e12, unit="N s/m")
-    le_ = s.number("linear_stop", 2.0 * b_scale, gt=0, le=1e12, unit="N s/m")
+    ls = s.number("linear_start", 0.0, ge=0, le=MAX_SETTING, unit="N s/m")
+    le_ = s.number("linear_stop", 2.0 * b_scale, gt=0, le=MAX_SETTING, unit="N s/m")
     f_scale = k33 * waves.height / 2
-    cs = s.number("coulomb_start", 0.0, ge=0, le=1e12, unit="N")
-    ce = s.number("coulomb_stop", f_scale, gt=0, le=1e12, unit="N")
+    cs = s.number("coulomb_start", 0.0, ge=0, le=MAX_SETTING, unit="N")
+    ce = s.number("coulomb_stop", f_scale, gt=0, le=MAX_SETTING, unit="N")
     n = s.integer("n", 201, ge=2, le=100000)
     s.finish()
     if le_ <= ls:
@@ -334,7 +335,7 @@ def _forced_heave(fname, raw, body, waves):
     s = _Section(fname, "forced_heave", raw.get("forced_heave"))
     draft, shape = body.draft, body.shape
     fa = s.number("amplitude", 0.25 * draft, gt=0, unit="m")
-    fp = s.number("period", waves.period, ge=1e-3, le=1e3, unit="s")
+    fp = s.number("period", waves.period, ge=MIN_PERIOD, le=MAX_PERIOD, unit="s")
     dodp = s.number("d_over_dp", 20.0, gt=0, le=1e4)
     alpha = s.number("alpha", 0.01, ge=0, le=1)
     fperiods = s.integer("periods", 6, ge=2, le=1000)

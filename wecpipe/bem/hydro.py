@@ -98,6 +98,17 @@ class HydroCoefficients:
 # ---------------------------------------------------------------------------
 # meshes
 
+def _resolution(case: Case):
+    """The mesh's panel counts from [bem] panel_size: (n_r, n_theta, n_z) of the cylinder's
+    immersed part, or (n_theta, n_phi) of the whole sphere (n_theta even: z = 0 on panel edges)."""
+    b, ps = case.body, case.bem.panel_size
+    r = b.radius
+    if b.shape == "cylinder":
+        return (max(2, int(math.ceil(r / ps))), max(16, int(math.ceil(2 * math.pi * r / ps))),
+                max(2, int(math.ceil(b.draft / ps))))
+    return max(16, 2 * int(math.ceil(math.pi * r / ps / 2))), max(16, int(math.ceil(2 * math.pi * r / ps)))
+
+
 def body_mesh(case: Case):
     """Immersed Capytaine mesh (and lid) of the case body; panel size from [bem].
 
@@ -105,18 +116,13 @@ def body_mesh(case: Case):
     """
     import capytaine as cpt
     b = case.body
-    ps = case.bem.panel_size
     r = b.radius
     if b.shape == "cylinder":
-        n_theta = max(16, int(math.ceil(2 * math.pi * r / ps)))
-        n_r = max(2, int(math.ceil(r / ps)))
-        n_z = max(2, int(math.ceil(b.draft / ps)))
+        n_r, n_theta, n_z = _resolution(case)
         mesh = cpt.mesh_vertical_cylinder(length=2 * b.draft, radius=r, center=(0, 0, 0),
                                           resolution=(n_r, n_theta, 2 * n_z)).immersed_part()
     else:
-        n_theta = max(16, 2 * int(math.ceil(math.pi * r / ps / 2)))   # even: the clip at z = 0 falls on panel edges
-        n_phi = max(16, int(math.ceil(2 * math.pi * r / ps)))
-        mesh = cpt.mesh_sphere(radius=r, center=(0, 0, 0), resolution=(n_theta, n_phi)).immersed_part()
+        mesh = cpt.mesh_sphere(radius=r, center=(0, 0, 0), resolution=_resolution(case)).immersed_part()
     lid = None
     if case.bem.lid:
         # slightly below the free surface, as Capytaine advises for irregular-frequency removal
@@ -131,13 +137,13 @@ def panel_estimate(case: Case):
     """(body panels, lid panels) that body_mesh would make, without making them: the body's count
     is body_mesh's own (exact), the lid's about 1.25 pi r^2 / panel_size^2 (Capytaine's lid
     mesher: within 20 % on the shipped cases, above it on coarser meshes)."""
-    b, ps = case.body, case.bem.panel_size
-    r = b.radius
-    if b.shape == "cylinder":
-        body = max(16, math.ceil(2 * math.pi * r / ps)) * (max(2, math.ceil(r / ps)) + max(2, math.ceil(b.draft / ps)))
+    res, r = _resolution(case), case.body.radius
+    if case.body.shape == "cylinder":
+        n_r, n_theta, n_z = res
+        body = n_theta * (n_r + n_z)   # the bottom disc and the immersed half of the side
     else:
-        body = max(16, 2 * math.ceil(math.pi * r / ps / 2)) * max(16, math.ceil(2 * math.pi * r / ps)) // 2
-    lid = math.ceil(1.25 * math.pi * r * r / ps ** 2) if case.bem.lid else 0
+        body = res[0] * res[1] // 2    # the immersed half of the sphere
+    lid = math.ceil(1.25 * math.pi * r * r / case.bem.panel_size ** 2) if case.bem.lid else 0
     return body, lid
 
 

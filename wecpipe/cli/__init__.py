@@ -94,12 +94,12 @@ def out_path(ctx, param, value):
         raise click.BadParameter("an empty path: give the folder for the results", param=param)
     path = Path(value)
     base = next((p for p in (path, *path.parents) if p.exists()), Path("."))
+    if not base.is_dir():
+        raise click.BadParameter(f"{value!r} cannot be made here: {base} is not a folder", param=param)
     try:
-        if not base.is_dir():
-            raise NotADirectoryError(f"{base} is not a folder")
         Path(tempfile.mkdtemp(prefix=".wecpipe-", dir=base)).rmdir()
     except OSError as exc:
-        raise click.BadParameter(f"{value!r} cannot be made here: {exc.strerror or exc}", param=param) from None
+        raise click.BadParameter(f"{value!r} cannot be made here: {exc.strerror}", param=param) from None
     return path
 
 

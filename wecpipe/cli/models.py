@@ -7,20 +7,16 @@ from pathlib import Path
 
 import click
 
+from ..casefields import MAX_HEIGHT, MAX_PERIOD, MAX_SETTING
 from ..errors import InputError
 from . import (_coeffs, _emit_json, _load, _say, bem_option, case_argument, cli, output_options, sweep_options,
                sweep_settings)
 
-# the case's own ranges for these fields (wecpipe.cases: waves.height, waves.period, pto.damping)
-HEIGHT, PERIOD, SETTING = (0.0, 100.0, "m"), (0.0, 1e3, "s"), (0.0, 1e12, "")
-
-
-def _number(option, v, bounds, *, zero=False):
-    """An option's value within (lo, hi] ([lo, hi] with zero): the case file's range for the field."""
-    lo, hi, unit = bounds
-    if not (math.isfinite(v) and (v >= lo if zero else v > lo) and v <= hi):
-        raise InputError(f"{option} = {v:g}: must be a finite number {'>=' if zero else '>'} {lo:g} and <= {hi:g}"
-                         + (f" [{unit}]" if unit else ""))
+def _number(option, v, hi, unit, *, zero=False):
+    """An option's value in (0, hi], or [0, hi] with zero: the range of the case field it
+    overrides (wecpipe.casefields)."""
+    if not (math.isfinite(v) and (v >= 0 if zero else v > 0) and v <= hi):
+        raise InputError(f"{option} = {v:g}: must be a finite number {'>=' if zero else '>'} 0 and <= {hi:g} [{unit}]")
     return v
 
 
@@ -104,8 +100,8 @@ def rao(case, height, cd, periods, b_pto, methods, workers, scheduler, bem_file,
     from ..casefields import parse_range
     c = _load(case)
     h = c.waves.height if height is None else height
-    _number("--height", h, HEIGHT)
-    b = _number("--b-pto", c.pto.damping if b_pto is None else b_pto, SETTING[:2] + ("N s/m",), zero=True)
+    _number("--height", h, MAX_HEIGHT, "m")
+    b = _number("--b-pto", c.pto.damping if b_pto is None else b_pto, MAX_SETTING, "N s/m", zero=True)
     if periods is not None:
         t0, t1, n = parse_range(periods, "--periods", unit="s", positive=True)
     else:
@@ -198,8 +194,8 @@ def power_sweep(case, height, period, pto, cd, rng, methods, workers, scheduler,
     c = _load(case)
     h = c.waves.height if height is None else height
     t = c.waves.period if period is None else period
-    _number("--height", h, HEIGHT)
-    _number("--period", t, PERIOD)
+    _number("--height", h, MAX_HEIGHT, "m")
+    _number("--period", t, MAX_PERIOD, "s")
     kind = pto or c.pto.kind
     unit = "N s/m" if kind == "linear" else "N"
     if rng is not None:
@@ -288,9 +284,9 @@ def timeseries(case, height, period, pto, b_pto, cd, n_periods, bem_file, out, a
     b = c.pto.damping if b_pto is None else b_pto
     table, cdv = sweeps.parse_cd(c, cd)
     cdv = c.body.drag_coefficient if cdv is None else cdv
-    _number("--height", h, HEIGHT)
-    _number("--period", t, PERIOD)
-    _number("--b-pto", b, SETTING[:2] + ("N s/m" if kind == "linear" else "N",), zero=True)
+    _number("--height", h, MAX_HEIGHT, "m")
+    _number("--period", t, MAX_PERIOD, "s")
+    _number("--b-pto", b, MAX_SETTING, "N s/m" if kind == "linear" else "N", zero=True)
     if n_periods is not None and n_periods <= c.time_domain.ramp_periods + 2:
         raise InputError(f"--periods = {n_periods}: must exceed time_domain.ramp_periods + 2 = "
                          f"{c.time_domain.ramp_periods + 2}")

@@ -27,6 +27,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .. import sph
+from ..casefields import MAX_PERIOD, MIN_PERIOD
 from ..cases import Case, CaseError
 from ..models.freqdomain import wavenumber
 
@@ -206,8 +207,8 @@ def _point(case, dp, d_over_dp, amplitude, period, draft_rows=6):
         raise CaseError(f"amplitude = {a:g}: must be a finite number > 0 [m]")
     if not (math.isfinite(T) and T > 0):
         raise CaseError(f"period = {T:g}: must be a finite number > 0 [s]")
-    if not 1e-3 <= T <= 1e3:
-        raise CaseError(f"period = {T:g}: must be from 0.001 to 1000 s")
+    if not MIN_PERIOD <= T <= MAX_PERIOD:
+        raise CaseError(f"period = {T:g}: must be from {MIN_PERIOD:g} to {MAX_PERIOD:g} s")
     if b.shape == "cylinder" and a >= draft:
         raise CaseError(f"amplitude = {a:g} m: must be < body.draft = {draft:g} m (the cylinder would leave the water)")
     if b.shape == "sphere" and a >= r:

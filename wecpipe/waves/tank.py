@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import sph
+from ..casefields import MAX_HEIGHT, MAX_PERIOD, MIN_PERIOD
 from ..cases import Case, CaseError
 from ..forced_heave import geometry
 from . import theory
@@ -80,8 +81,7 @@ def setup(case: Case, *, height=None, period=None, dp=None, h_over_dp=None, peri
     absorption = w.absorption if absorption is None else bool(absorption)
     H = w.height if height is None else float(height)
     T = w.period if period is None else float(period)
-    # the case file's ranges for waves.height and a period (wecpipe.cases)
-    for name, v, lo, hi, unit in (("height", H, 0.0, 100.0, "m"), ("period", T, 1e-3, 1e3, "s")):
+    for name, v, lo, hi, unit in (("height", H, 0.0, MAX_HEIGHT, "m"), ("period", T, MIN_PERIOD, MAX_PERIOD, "s")):
         if not (math.isfinite(v) and lo < v <= hi):
             raise CaseError(f"{name} = {v!r}: must be a finite number > {lo:g} and <= {hi:g} [{unit}]")
     if not math.isfinite(case.water.depth):
