@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cmath>
+#include <limits>
 
 #include "body/cummins.hpp"
 #include "body/pto.hpp"
@@ -191,8 +192,10 @@ static void bind_simulation_setup(SimClass& c) {
 // a simulation's run and what it reports
 static void bind_simulation_run(SimClass& c) {
     c
-        .def("step", &Simulation::step, py::call_guard<py::gil_scoped_release>())
+        .def("step", &Simulation::step, py::arg("t_stop") = std::numeric_limits<double>::infinity(),
+             py::call_guard<py::gil_scoped_release>())
         .def("run_until", &Simulation::run_until, py::arg("t_end"), py::arg("max_steps"),
+             py::arg("t_stop") = std::numeric_limits<double>::infinity(),
              py::call_guard<py::gil_scoped_release>())
         .def("compute_rates", &Simulation::compute_rates)
         .def_readonly("time", &Simulation::time)

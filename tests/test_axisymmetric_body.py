@@ -18,11 +18,12 @@ def test_inviscid_cylinder_runs_through_with_the_near_axis_floor():
     # near-axis viscosity floor a ring near the axis is shot down it and through the floor. At
     # this coarse resolution 2h covers two thirds of the body's radius and the floor needs 0.05
     # (the default 0.01 carries D/dp = 20 and 30 through; docs/axisymmetric.md): with 0.01 or
-    # none the run stops before 3.4 s (measured). With 0.05 it must run through, with the two
-    # analysed periods' B33 within 10 % of each other (measured 22.5 and 22.2 kg/s: separation at
-    # the sharp edge, which an inviscid SPH run has too, not BEM's 4.0) and A33 within 25 % of
-    # BEM's 6.08 kg (measured 6.36: coarse; the periods give 5.7 and 7.0). The tank is cut to
-    # 0.6 wavelengths with a 0.3 damping band (the subject is the floor; two thirds the particles).
+    # none the run stops before 3.4 s (measured). With 0.05 it must run through, each analysed
+    # period's B33 between 3 and 8 times BEM's 4.0 kg/s (separation at the sharp edge, which an
+    # inviscid SPH run has too: a period's B33 is chaotic here, 16 to 25 kg/s from runs whose
+    # first step or CFL differed by a few per cent) and A33 within 25 % of BEM's 6.08 kg
+    # (measured 6.1 to 6.4: coarse). The tank is cut to 0.6 wavelengths with a 0.3 damping band
+    # (the subject is the floor; two thirds the particles).
     case = load_case("cases/cylinder2.toml")
     case = dataclasses.replace(case, forced_heave=dataclasses.replace(
         case.forced_heave, axi_axis_alpha=0.05, tank_wavelengths=0.6, damping_wavelengths=0.3))
@@ -31,7 +32,7 @@ def test_inviscid_cylinder_runs_through_with_the_near_axis_floor():
     run = forced.run(fs, 3, snapshot=False)
     _fit, co = forced.analyse(run, case, 2)
     b = co.per_period["radiation_damping"]
-    assert abs(b[0] / b[1] - 1) < 0.10, b
+    assert all(3 * 4.0 < x < 8 * 4.0 for x in b), b
     assert abs(co.added_mass / 6.08 - 1) < 0.25, co.added_mass
 
 

@@ -80,19 +80,19 @@ def test_stored_neighbour_lists_give_the_state_of_fresh_searches(dim, boundary):
     # the lists gathered to 2h + skin serve the following stages and steps while no particle
     # drifted by half the skin (the skin pairs add exact zeros). Against sorting and searching
     # afresh at every stage, only the order of the sums differs (the cell order is kept while
-    # the lists serve), so the states after 40 steps of a dam break agree to round-off: 1e-9
+    # the lists serve), so the states after 60 steps of a dam break agree to round-off: 1e-9
     # relative leaves room for its growth over the steps (the first differences are 1e-16)
     runs = []
     for reuse in (True, False):
         sim = _dam_break(dim, 0.005 if dim == 2 else 0.02, reuse_lists=reuse, boundary=boundary)
-        for _ in range(40):
+        for _ in range(60):
             sim.step()
         a = sim.arrays()
         o = np.argsort(a["id"])
         runs.append((sim.list_reuses, {k: a[k][o] for k in ("x", "z", "vx", "vz", "rho")}))
-    # of the 80 stages most reuse the lists (78 when this was written), but not all: the first
-    # searches, and the drift check must have called for a fresh search later
-    assert 60 < runs[0][0] < 79 and runs[1][0] == 0
+    # of the 120 stages most reuse the lists (117 or 118 when this was written), but not all:
+    # the first searches, and the drift check must have called for a fresh search later
+    assert 90 < runs[0][0] < 119 and runs[1][0] == 0
     for k, v in runs[0][1].items():
         np.testing.assert_allclose(v, runs[1][1][k], rtol=1e-9, atol=1e-9 * np.abs(runs[1][1][k]).max(),
                                    err_msg=k)
@@ -196,6 +196,22 @@ def test_hydrostatic_tank_2d():
     f = a["kind"] == 0
     assert a["z"][f].min() > 0 and a["x"][f].min() > 0 and a["x"][f].max() < 1.0
     assert np.hypot(a["vx"][f], a["vz"][f]).max() < 0.01 * math.sqrt(9.81 * depth)
+
+
+def test_the_first_step_obeys_the_cfl_rule_and_the_last_meets_the_end():
+    # [SPH-7] from the first step on: water at rest has no velocity or viscosity, and the
+    # pressure force (about g) limits at CFL sqrt(h / g), 80 times longer here, so the first
+    # step is the acoustic CFL h / c0 (not h / c0 itself); no step crosses the end of a run
+    sim = _dam_break(2, 0.01)
+    h, c0 = sim.arrays()["h"][0], 20 * math.sqrt(9.81 * 0.2)
+    sim.step()
+    assert sim.dt_last == pytest.approx(0.2 * h / c0, rel=1e-12)
+    dt0 = sim.dt_last
+    t_end = sim.time + 2.5 * dt0
+    sph.run(sim, t_end)
+    # two more steps of about dt0 (the flow has barely started: 1 % allowed) and half a one
+    assert sim.time == t_end and sim.steps == 4
+    assert sim.dt_last == pytest.approx(0.5 * dt0, rel=0.02)
 
 
 # Martin & Moyce (1952), n^2 = 2, a = 2.25 in (their figure 3, as tabulated with PySPH's

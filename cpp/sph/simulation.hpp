@@ -122,7 +122,7 @@ public:
     // there (the body force recorded), corrector; then bodies, damping zones, symmetry and
     // periodic images, the state check. The neighbour lists (and cell order) of an earlier
     // stage serve while every particle is within half the skin of where they were gathered.
-    double step() {
+    double step(double t_stop = std::numeric_limits<double>::infinity()) {
         const bool mdbc = p.boundary == 1;
         const bool reuse0 = lists_reusable();
         if (reuse0) ++list_reuses;
@@ -132,6 +132,8 @@ public:
         const bool floating = any_floating(bodies);   // their predictor needs the force at t^n
         interact(floating, reuse0);
         double dt = time_step();
+        const bool last = time + dt >= t_stop;   // no step crosses the run's end
+        if (last) dt = t_stop - time;
         dt_last = dt;
         const double h2 = 0.5 * dt;
         predictor(*this, start_, rates_, p, h2);
@@ -147,7 +149,7 @@ public:
         record_body_forces(bodies, body_f_, time + h2);
         corrector(*this, start_, rates_, p, dt);
         if (floating) advance_floating(bodies, body_f_, time, p.gravity, dt, 1);
-        time += dt;
+        time = last ? t_stop : time + dt;
         place_bodies(*this, bodies, time);
         apply_damping(*this, p, time, dt);
         wrap_periodic(*this, p);
@@ -167,10 +169,12 @@ public:
     // Bodies placed at the current time (after a floating body's state was set).
     void place() { place_bodies(*this, bodies, time); }
 
-    // Advance until time >= t_end or max_steps steps. Returns steps taken.
-    std::int64_t run_until(double t_end, std::int64_t max_steps) {
+    // Advance until time >= t_end or max_steps steps, no step crossing t_stop (the end of the
+    // whole run, which the last step then meets exactly). Returns steps taken.
+    std::int64_t run_until(double t_end, std::int64_t max_steps,
+                           double t_stop = std::numeric_limits<double>::infinity()) {
         std::int64_t k = 0;
-        while (time < t_end && k < max_steps) { step(); ++k; }
+        while (time < t_end && time < t_stop && k < max_steps) { step(t_stop); ++k; }
         return k;
     }
 
@@ -352,9 +356,9 @@ private:
 
     void sort() { sort_by_cell({&start_.rho, &start_.vx, &start_.vy, &start_.vz}); }
 
-    // [SPH-7]; the first step takes h / c0.
+    // [SPH-7] from the rates at t^n, which step() has computed before it asks, the first
+    // step's included (at rest: the acoustic limit CFL h / c0 or the pressure force's)
     double time_step() {
-        if (steps == 0) return (hs.empty() ? p.h : *std::min_element(hs.begin(), hs.end())) / p.c0;
         bool low = false;
         const double dt = cfl_time_step(*this, rates_, p, low);
         if (low) ++dt_warnings;

@@ -36,7 +36,7 @@ def run(sim, t_end, *, every=None, callback=None, progress=None, chunk_steps=50,
         while sim.time < t_end - 1e-12:
             target = min(t_end, next_out)
             while sim.time < target - 1e-12:
-                sim.run_until(target, chunk_steps)
+                sim.run_until(target, chunk_steps, t_end)   # the last step meets t_end
                 now = _time.perf_counter()
                 if progress and now - last_report >= report_every:
                     rate = (sim.steps - steps0) / max(now - t0, 1e-9)

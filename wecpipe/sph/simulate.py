@@ -96,7 +96,7 @@ def parse_sph_case(text: str, fname: str = "<case>") -> SphCase:
     dim = int(s.choice("dim", 2, (2, 3)))
     dp = s.number("dp", gt=0, unit="m", required=True)
     coefh = s.number("coefh", 1.0, ge=0.8, le=2.0)
-    coefsound = s.number("coefsound", 20.0, gt=0)
+    coefsound = s.number("coefsound", 20.0, ge=5, le=100)   # as forced_heave.coefsound (cases.py)
     ref_depth = s.number("reference_depth", None, gt=0, unit="m")
     alpha = s.number("alpha", 0.01, ge=0, le=1)
     delta = s.number("delta", 0.1, ge=0, le=1)
