@@ -129,7 +129,8 @@ def mutate_doc(doc, rng):
         elif how == "table" and path:
             parent = _table(new, path[:-1]) if len(path) > 1 else new
             parent[path[-1]] = _value(rng)
-        elif how == "gauge" and isinstance(new.get("gauge"), list) and new["gauge"]:
+        elif how == "gauge" and isinstance(new.get("gauge"), list) and new["gauge"] and \
+                isinstance(new["gauge"][0], dict):
             g = copy.deepcopy(new["gauge"][0])
             g["name"] = rng.choice(["time", new["gauge"][0].get("name", "g"), "", "a/b", "../up"])
             new["gauge"].append(g)

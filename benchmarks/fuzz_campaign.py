@@ -95,14 +95,16 @@ def _broken(r, case_name, scratch):
     if rc in (1, 2) and (not err or not err[-1].startswith("Error: ") or sum(e.startswith("Error") for e in err) != 1):
         return "not a one-line error"
     out = (work / r["out"]).resolve() if r["out"] else None
-    inside = out is not None and out.is_relative_to(scratch) and out != work.resolve()
-    stray = [p for p in _files(scratch) if p != work / case_name and not (inside and p.resolve().is_relative_to(out))]
+    inside = out is not None and out.is_relative_to(scratch)
+    case = work / case_name   # the user's own file, which --out .. or . holds
+    mine = [p for p in _files(scratch) if p != case]
+    stray = [p for p in mine if not (inside and p.resolve().is_relative_to(out))]
     if stray:
         return "written outside --out: " + ", ".join(str(p.relative_to(scratch)) for p in stray[:3])
-    if rc == 2 and inside and out.exists() and any(out.iterdir()):
-        return "invalid input left files: " + ", ".join(p.name for p in _files(out)[:3])
-    if rc in (0, 130) and inside and out.exists():
-        for p in _files(out):
+    if rc == 2 and mine:
+        return "invalid input left files: " + ", ".join(str(p.relative_to(scratch)) for p in mine[:3])
+    if rc in (0, 130) and inside:
+        for p in mine:
             if rc == 0 and p.name.endswith(".part"):
                 return f"a finished run left {p.name}"
             why = None if p.name.startswith(".") else _readable(p)

@@ -145,6 +145,9 @@ def test_interrupted_run_keeps_its_data_and_resumes(tmp_path, monkeypatch):
     # resuming a finished run is refused
     r = CliRunner().invoke(cli, ["simulate", str(case), "--out", str(tmp_path / "o"), "-q", "--resume"])
     assert r.exit_code == 2 and "finished run" in r.stderr
+    # and with nothing to resume the folder is not made (nor its lock file)
+    r = CliRunner().invoke(cli, ["simulate", str(case), "--out", str(tmp_path / "none"), "-q", "--resume"])
+    assert r.exit_code == 2 and "nothing to resume" in r.stderr and not (tmp_path / "none").exists()
 
 
 @pytest.mark.slow

@@ -5,6 +5,7 @@ import math
 import tomllib
 from pathlib import Path
 
+import pytest
 from hypothesis import HealthCheck, given, settings, strategies as st
 
 from wecpipe.cases import parse_case
@@ -108,3 +109,15 @@ def test_the_sph_case_loader_gives_a_case_or_a_one_line_error(doc, tmp_path_fact
 def test_the_writer_round_trips_the_shipped_cases():
     # the mutations are only as good as the TOML they become
     assert tomllib.loads(toml_text(BODY)) == BODY and tomllib.loads(toml_text(SPH)) == SPH
+
+
+def test_both_loaders_refuse_a_file_that_is_not_utf8_in_one_line(tmp_path):
+    # TOML is UTF-8: a stray Latin-1 byte in a comment (or a truncated multi-byte character) is
+    # the file's fault, so the CaseError names the file and the byte, whatever the locale
+    from wecpipe.cases import load_case
+    for src, load in (("cylinder2.toml", load_case), ("dambreak2d.toml", simulate.load_sph_case)):
+        data = (ROOT / "cases" / src).read_bytes()
+        path = tmp_path / src
+        path.write_bytes(data[:40] + b"\n# caf\xe9 \xc3(\n" + data[40:])
+        with pytest.raises(InputError, match=r"not UTF-8 text \(byte \d+"):
+            load(path)

@@ -214,6 +214,21 @@ def test_the_first_step_obeys_the_cfl_rule_and_the_last_meets_the_end():
     assert sim.dt_last == pytest.approx(0.5 * dt0, rel=0.02)
 
 
+def test_the_run_loop_sizes_its_chunks_to_its_wall_time_without_changing_the_steps():
+    # a chunk of steps runs in C++ without the GIL, so a Ctrl-C waits for it to end: a chunk of
+    # 50 steps of half a million particles took 28 s. The next chunk aims at CHUNK_WALL (at most
+    # doubling), and the chunks never change the step sequence: the states are identical
+    from wecpipe.sph import runner
+    assert runner._next_chunk(50, 25.0) == 1 and runner._next_chunk(50, 0.01) == 100
+    assert runner._next_chunk(40, 2 * runner.CHUNK_WALL) == 20 and runner._next_chunk(10_000, 1e-4) == 10_000
+    states = []
+    for chunk in (1, 7, 50):
+        sim = _dam_break(2, 0.01)
+        sph.run(sim, 0.02, chunk_steps=chunk)
+        states.append((sim.steps, sim.time, sim.arrays()["x"].tobytes(), sim.arrays()["vz"].tobytes()))
+    assert states[0] == states[1] == states[2]
+
+
 # Martin & Moyce (1952), n^2 = 2, a = 2.25 in (their figure 3, as tabulated with PySPH's
 # examples): T = t sqrt(2 g / a), Z = front / a.
 MARTIN_MOYCE = np.array([[1.997, 2.292], [2.547, 2.995], [3.345, 4.134]])

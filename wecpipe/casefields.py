@@ -3,6 +3,7 @@ the value and what is allowed (wecpipe.cases reads the sections through them).""
 from __future__ import annotations
 
 import math
+from pathlib import Path
 from typing import Any
 
 from .errors import InputError
@@ -48,6 +49,20 @@ def table_list(fname, raw, key):
 
 class CaseError(InputError):
     """A case file (or a command-line override of one) is invalid."""
+
+
+def read_case_text(path) -> str:
+    """A case file's text (TOML is UTF-8), or a one-line CaseError: no such file, not readable,
+    not UTF-8."""
+    p = Path(path)
+    try:
+        return p.read_bytes().decode("utf-8")
+    except FileNotFoundError:
+        raise CaseError(f"{p}: no such case file") from None
+    except UnicodeDecodeError as exc:
+        raise CaseError(f"{p}: not UTF-8 text (byte {exc.start}: {exc.reason}); TOML files are UTF-8") from None
+    except OSError as exc:
+        raise CaseError(f"{p}: cannot read: {exc.strerror or exc}") from None
 
 
 class _Section:

@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from .casefields import (AXI_MOMENTUM, MAX_HEIGHT, MAX_PERIOD, MAX_SETTING, MIN_PERIOD, WALL_FORCE, CaseError,
-                         _Section)
+                         _Section, read_case_text)
 from .errors import InputError, check_name
 
 
@@ -455,10 +455,4 @@ def parse_case(text: str, fname: str = "<case>", base_dir=None) -> Case:
 def load_case(path: str | Path) -> Case:
     """Load a case file. Raises :class:`CaseError` (never another exception) on bad input."""
     p = Path(path)
-    try:
-        text = p.read_text()
-    except FileNotFoundError:
-        raise CaseError(f"{p}: no such case file") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise CaseError(f"{p}: cannot read: {exc}") from None
-    return parse_case(text, p.name, p.parent)
+    return parse_case(read_case_text(p), p.name, p.parent)

@@ -24,7 +24,7 @@ import numpy as np
 from .. import _core, sph
 from ..io import particles as particles_io
 from ..io import runstate
-from ..casefields import CaseError, _Section, finite_number, table_list
+from ..casefields import CaseError, _Section, finite_number, read_case_text, table_list
 from ..errors import check_name
 
 
@@ -161,11 +161,7 @@ def parse_sph_case(text: str, fname: str = "<case>") -> SphCase:
 
 def load_sph_case(path) -> SphCase:
     p = Path(path)
-    try:
-        text = p.read_text()
-    except FileNotFoundError:
-        raise CaseError(f"{p}: no such case file") from None
-    return parse_sph_case(text, p.name)
+    return parse_sph_case(read_case_text(p), p.name)
 
 
 def build_particles(case: SphCase) -> sph.ParticleSet:
@@ -217,6 +213,11 @@ def _last_snapshot(f):
         if "time" in g.attrs and all(k in g for k in need):
             return name
     return None
+
+
+def _run_files(out: Path, name: str):
+    """The run file, the temporary one it is built in, and the copy a resume reads from."""
+    return out / f"{name}.h5", out / f".{name}.h5.part", out / f".{name}.resume.h5"
 
 
 def _resume_source(final: Path, part: Path, copy: Path, case: SphCase):
@@ -280,8 +281,10 @@ def run_case(case: SphCase, out: Path, *, progress=None, vtk=True, resume=False)
     resume=True continues such a run from its last snapshot (same case file required).
     """
     from ..io import records
+    final, part, copy = _run_files(out, case.name)
+    if resume:   # refused before the folder or its lock is made (checked again under the lock)
+        _resume_source(final, part, copy, case)
     out.mkdir(parents=True, exist_ok=True)
-    final = out / f"{case.name}.h5"
     with records.run_lock(final):   # a second run of this case into `out` would share the .part file
         return _run_case(case, out, final, progress=progress, vtk=vtk, resume=resume)
 
@@ -406,8 +409,7 @@ def _run_case(case, out, final, *, progress, vtk, resume):
     import time
     import h5py
     from .. import __version__
-    tmp = out / f".{case.name}.h5.part"
-    copy = out / f".{case.name}.resume.h5"
+    _, tmp, copy = _run_files(out, case.name)
     src, state, ps, sim = _start(case, final, tmp, copy, resume)
     st = case.settings
     gauges = _Gauges(case, state)
