@@ -93,6 +93,9 @@ def test_list_skin_is_auto_by_default_or_the_number_given(skin, expect):
     (("end_time = 0.05", "end_time = 0"), "run.end_time = 0.0: must be > 0"),
     (("dim = 2", "dim = 2\nlist_skin = -0.1"), "solver.list_skin = -0.1: must be >= 0"),
     (("dim = 2", "dim = 2\nlist_skin = \"wide\""), "solver.list_skin = 'wide': must be a number"),
+    # refused before any array is made: a tank of 1e19 m would not fit in memory
+    (("length = 0.4", "length = 12345678901234567890"), "particle places: more than 3e+07"),
+    (("dim = 2", "dim = 2\ncoefsound = 0.1"), "solver.coefsound = 0.1: must be >= 5"),
 ])
 def test_simulate_bad_input(tmp_path, edit, match):
     case = tmp_path / "bad.toml"

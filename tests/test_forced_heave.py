@@ -137,7 +137,10 @@ def test_run_calls_probe_at_each_output_time():
 
 def interrupted_and_resumed(fs, periods, stop_at):
     """The run uninterrupted, its checkpoint states up to a Ctrl-C raised in the stop_at-th
-    save (checkpoints after every chunk of steps), and the run resumed from the last state."""
+    save (checkpoints after every chunk of steps, held here at 50 steps after the first: the run
+    loop sizes them by wall time), and the run resumed from the last state."""
+    from unittest import mock
+    from wecpipe.sph import runner
     full = forced.run(fs, periods, snapshot=False)
     saved = []
 
@@ -145,7 +148,8 @@ def interrupted_and_resumed(fs, periods, stop_at):
         saved.append(state)
         if len(saved) == stop_at:
             raise KeyboardInterrupt
-    part = forced.run(fs, periods, snapshot=False, checkpoint=checkpoint, checkpoint_every=0.0)
+    with mock.patch.object(runner, "_next_chunk", lambda steps, wall: 50):
+        part = forced.run(fs, periods, snapshot=False, checkpoint=checkpoint, checkpoint_every=0.0)
     assert part.interrupted
     return full, saved, forced.run(fs, periods, snapshot=False, resume=saved[-1])
 

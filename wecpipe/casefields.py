@@ -21,6 +21,7 @@ WALL_FORCE = {"pair": 0, "normal": 1}
 MAX_HEIGHT = 100.0          # a wave height [m]
 MIN_PERIOD, MAX_PERIOD = 1e-3, 1e3   # a wave or forcing period [s] (MIN_PERIOD where a solver needs one)
 MAX_SETTING = 1e12          # a PTO damping [N s/m] or force [N]
+MAX_PARTICLES = 3e7         # an SPH run: about 3 GB of particle arrays and neighbour grid; beyond, refuse
 
 
 def finite_number(x) -> bool:

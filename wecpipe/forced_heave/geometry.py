@@ -27,11 +27,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .. import sph
-from ..casefields import MAX_PERIOD, MIN_PERIOD
+from ..casefields import MAX_PARTICLES, MAX_PERIOD, MIN_PERIOD
 from ..cases import Case, CaseError
 from ..models.freqdomain import wavenumber
 
-MAX_PARTICLES = 3e7   # about 3 GB of particle arrays and neighbour grid: beyond that, refuse
 
 
 @dataclass(frozen=True)

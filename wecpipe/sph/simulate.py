@@ -24,7 +24,7 @@ import numpy as np
 from .. import _core, sph
 from ..io import particles as particles_io
 from ..io import runstate
-from ..casefields import CaseError, _Section, finite_number, read_case_text, table_list
+from ..casefields import MAX_PARTICLES, CaseError, _Section, finite_number, read_case_text, table_list
 from ..errors import check_name
 
 
@@ -129,6 +129,11 @@ def parse_sph_case(text: str, fname: str = "<case>") -> SphCase:
     for d, nm in ((0, "length"), (2, "height")) + (((1, "width"),) if dim == 3 else ()):
         if tank[d] / dp < 4:
             raise CaseError(f"{fname}: tank.{nm} = {tank[d]:g}: fewer than 4 particles of dp = {dp:g} m across")
+    n_est = math.prod(tank[d] / dp for d in ((0, 2) if dim == 2 else (0, 1, 2)))   # the tank's lattice
+    if n_est > MAX_PARTICLES:
+        raise CaseError(f"{fname}: the tank {' x '.join(f'{x:.3g}' for x in tank if x)} m at dp = {dp:g} m holds "
+                        f"about {n_est:.3g} particle places: more than {MAX_PARTICLES:.0e} (about 3 GB); "
+                        "coarsen solver.dp or shrink the tank")
     fl = raw.get("fluid", [])
     if not isinstance(fl, list) or not fl:
         raise CaseError(f"{fname}: [[fluid]] is missing: at least one water block (lo, hi) is required")

@@ -16,13 +16,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import sph
-from ..casefields import MAX_HEIGHT, MAX_PERIOD, MIN_PERIOD
+from ..casefields import MAX_HEIGHT, MAX_PARTICLES, MAX_PERIOD, MIN_PERIOD
 from ..cases import Case, CaseError
 from ..forced_heave import geometry
 from . import theory
 from .absorption import gauge_position as absorption_gauge
 
-MAX_PARTICLES = 3e7
 BODY_WAVELENGTHS, CLEAR_WAVELENGTHS, BEACH_WAVELENGTHS = 1.5, 1.0, 1.5
 
 
