@@ -97,7 +97,9 @@ def _broken(r, case_name, scratch):
     out = (work / r["out"]).resolve() if r["out"] else None
     inside = out is not None and out.is_relative_to(scratch)
     case = work / case_name   # the user's own file, which --out .. or . holds
-    mine = [p for p in _files(scratch) if p != case]
+    args = r["args"]   # and a file the user named with bem --export is theirs to place
+    named = {(work / args[i + 1]).resolve() for i, a in enumerate(args[:-1]) if a == "--export" and args[i + 1]}
+    mine = [p for p in _files(scratch) if p != case and p.resolve() not in named]
     stray = [p for p in mine if not (inside and p.resolve().is_relative_to(out))]
     if stray:
         return "written outside --out: " + ", ".join(str(p.relative_to(scratch)) for p in stray[:3])

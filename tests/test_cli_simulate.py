@@ -127,7 +127,7 @@ def test_interrupted_run_keeps_its_data_and_resumes(tmp_path, monkeypatch):
     interrupting.calls = 0
     monkeypatch.setattr(simmod, "_elevation", interrupting)
     r = CliRunner().invoke(cli, ["simulate", str(case), "--out", str(tmp_path / "o"), "-q", "--no-vtk"])
-    assert r.exit_code == 1 and "interrupted" in r.stderr
+    assert r.exit_code == 130 and "Interrupted: what was written stays" in r.stderr
     with h5py.File(tmp_path / "o" / "tiny.h5") as f:
         assert "result" not in f and len(f["snapshots"]) >= 1
     monkeypatch.setattr(simmod, "_elevation", real)

@@ -66,3 +66,14 @@ def test_the_sentinel_is_reached_by_a_valid_command(tmp_path, monkeypatch):
     monkeypatch.setattr(experiment, "run", lambda *a, **k: (_ for _ in ()).throw(_WouldRun()))
     r = CliRunner().invoke(cli, ["forced-heave", str(case), "--dim", "2", "--inviscid", "--out", str(tmp_path / "o")])
     assert isinstance(r.exception, _WouldRun), r.output
+
+
+def test_a_3d_tank_at_a_tiny_dp_is_refused_by_its_size_not_an_overflow():
+    # the 3D set-up is left out of the property test (seconds each); its size check is what a
+    # tiny --dp meets first, and (2 half / dp) ** 2 raised OverflowError at dp = 1e-300
+    import pytest
+    from wecpipe.casefields import CaseError
+    from wecpipe.forced_heave import geometry
+    for dim, quarter in ((3, False), (3, True), (2, False)):
+        with pytest.raises(CaseError, match="would hold about inf particles"):
+            geometry._check_size(quarter, 4.6, 1.0, 1e-300, dim)

@@ -254,6 +254,27 @@ def test_non_finite_coefficients_are_never_cached_nor_read_back(cyl_case, cyl_nc
         hydro.bem(case)
     with pytest.raises(InputError, match=r"water.gravity = 1e\+300: must be <= 100"):
         parse_case(COARSE_CYLINDER.replace("[water]", "[water]\ngravity = 1e300"), "g.toml")
+    # gravity = 5e-324 passed "> 0" and Capytaine's wavenumber iteration failed with a traceback
+    with pytest.raises(InputError, match=r"water.gravity = 5e-324: must be >= 0.1"):
+        parse_case(COARSE_CYLINDER.replace("[water]", "[water]\ngravity = 5e-324"), "g.toml")
+
+
+def test_a_failing_bem_solve_is_one_line_with_exit_1_and_nothing_cached(tmp_path, monkeypatch):
+    # whatever the solver raises on input that passed the checks (here Capytaine's wavenumber
+    # iteration, as scipy words it) comes out as the cause on one line, exit status 1
+    import capytaine as cpt
+    case = tmp_path / "f.toml"
+    case.write_text(COARSE_CYLINDER.replace("panel_size = 0.05", "panel_size = 0.0502"))   # its own cache key
+
+    def failing(*_a, **_k):
+        raise RuntimeError("Tolerance of 0.0002 reached. Failed to converge after 1 iterations, value is 1.0002.")
+    monkeypatch.setattr(cpt.BEMSolver, "solve_all", failing)
+    r = CliRunner().invoke(cli, ["bem", str(case)])
+    assert r.exit_code == 1 and "Traceback" not in r.output
+    assert r.stderr.strip().splitlines()[-1] == ("Error: BEM solve of coarse_cylinder: RuntimeError: Tolerance of "
+                                                 "0.0002 reached. Failed to converge after 1 iterations, value is "
+                                                 "1.0002.; nothing was cached")
+    assert not hydro.cache_path(parse_case(case.read_text(), "f.toml")).exists()
 
 
 def test_a_mesh_too_fine_for_memory_is_refused_before_it_is_built(cyl_case, tmp_path):

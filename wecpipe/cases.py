@@ -235,7 +235,7 @@ def _water(fname, raw):
         # gravity a body floats in (the Moon 1.6 to a large planet's 30); outside them the
         # solvers overflow (gravity = 1e300 gave an all-NaN BEM)
         density=s.number("density", 1000.0, gt=0, le=1e5, unit="kg/m3"),
-        gravity=s.number("gravity", 9.81, gt=0, le=100.0, unit="m/s2"),
+        gravity=s.number("gravity", 9.81, ge=0.1, le=100.0, unit="m/s2"),   # a moon's to a giant planet's
     )
     s.finish()
     return water

@@ -237,8 +237,12 @@ def solve_bem(case: Case, *, progress=None):
     solver = cpt.BEMSolver()
     # Capytaine's progress bar prints to sys.stdout; progress belongs on stderr (stdout carries
     # the CLI's --json)
-    with contextlib.redirect_stdout(sys.stderr), _reproducible_prony():
-        results = solver.solve_all(problems, progress_bar=bool(progress))
+    try:
+        with contextlib.redirect_stdout(sys.stderr), _reproducible_prony():
+            results = solver.solve_all(problems, progress_bar=bool(progress))
+    except (RuntimeError, ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:   # the solver's, on valid input
+        first = (str(exc).splitlines() or [""])[0]
+        raise ConvergenceError(f"BEM solve of {case.name}: {type(exc).__name__}: {first}; nothing was cached") from None
     ds = cpt.assemble_dataset(results)
     ds.attrs["wecpipe_case"] = case.name
     ds.attrs["wecpipe_panels"] = int(mesh.nb_faces)

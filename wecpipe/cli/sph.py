@@ -41,6 +41,10 @@ def simulate(case, out, no_vtk, as_json, quiet, resume):
     else:
         click.echo(f"{c.name}: {summary['particles']} particles, {summary['steps']} steps, "
                    f"{summary['wall_time_s']:.1f} s wall, {summary['particle_steps_per_s']:.3g} particle-steps/s")
+    if summary.get("error") == "interrupted":   # Ctrl-C: the exit status of every command's (130)
+        click.echo(f"Interrupted: what was written stays in {path}, without /result; --resume continues it",
+                   err=True)
+        sys.exit(130)
     if "error" in summary:
         click.echo(f"Error: {summary['error']} (what was written stays in {path}, without /result; "
                    "--resume continues it)", err=True)

@@ -247,7 +247,8 @@ def _lattice_measures(b, solid, dp, dim, quarter, axi):
 
 def _check_size(quarter, half, depth, dp, dim):
     """Refuse a tank of more than MAX_PARTICLES fluid lattice points before building it."""
-    n_est = ((1 if quarter else 2) * half / dp) ** (dim - 1) * depth / dp
+    across = (1 if quarter else 2) * half / dp   # products, not **: a float power overflows with an exception
+    n_est = (across if dim == 3 else 1.0) * across * depth / dp
     if n_est > MAX_PARTICLES:
         raise CaseError(f"the forced-heave tank would hold about {n_est:.3g} particles (half-width {half:.3g} m, "
                         f"depth {depth:.3g} m, dp = {dp:.3g} m): more than {MAX_PARTICLES:.0e}; reduce "
