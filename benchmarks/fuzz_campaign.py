@@ -177,10 +177,15 @@ def main(argv=None):
         print(f"{kind} inputs: {sum(c.values())}: " + ", ".join(f"{v} {k}" for k, v in sorted(c.items())))
     for c, n in per_command.items():
         print(f"  {c}: " + ", ".join(f"{v} {k}" for k, v in sorted(n.items())))
+    for r in rows:
+        if r["rc"] == 1:
+            print(f"exit 1: wecpipe {' '.join(r['args'])}: {r['error']}")
     print(f"broken rules: {len(broken)}; {time.perf_counter() - t0:.0f} s with {a.jobs} jobs; scratch {root}")
     if not a.no_write:
         write("fuzz_campaign", {"seed": a.seed, "limit_s": a.limit, "jobs": a.jobs, "counts": counts,
                                 "per_command": per_command, "broken": broken,
+                                # a solver's failure on input that passed the checks: each one read
+                                "failed": [{"args": r["args"], "error": r["error"]} for r in rows if r["rc"] == 1],
                                 "wall_s": round(time.perf_counter() - t0, 1)})
     return 1 if broken else 0
 

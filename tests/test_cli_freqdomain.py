@@ -96,6 +96,13 @@ def test_bem_json_and_export_import(case_file, tmp_path):
     r2 = run(["bem", case_file, "--json", "--bem-file", nc])
     assert r2.exit_code == 0, r2.output
     np.testing.assert_allclose(json.loads(r2.stdout)["added_mass"], d["added_mass"])
+    # an export path that names no file (empty, as a script's unset variable gives) or a
+    # missing folder is the user's: exit 2 before anything is written (it was exit 1 with
+    # "Device or resource busy" from the rename onto the folder)
+    for bad, why in (("", "must name a file"), (str(tmp_path / "no" / "x.nc"), "does not exist")):
+        r3 = run(["bem", case_file, "--export", bad])
+        assert r3.exit_code == 2 and why in r3.stderr, (bad, r3.output)
+    assert not (tmp_path / "no").exists()
 
 
 def test_timeseries_writes_files(case_file, tmp_path):

@@ -44,6 +44,8 @@ def bem(case, periods, export, no_cache, bem_file, out, as_json, verbose):
     from ..casefields import parse_range
     c = _load(case)
     rng = parse_range(periods, "--periods", unit="s", positive=True) if periods is not None else None
+    if export is not None and (export.is_dir() or not export.name):   # Path("") is the folder itself
+        raise InputError(f"--export = {str(export)!r}: must name a file (a folder is there)")
     if export is not None and not export.parent.is_dir():
         raise InputError(f"--export = {str(export)!r}: the folder {str(export.parent)!r} does not exist")
     if no_cache and not bem_file:
