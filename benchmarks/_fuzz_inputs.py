@@ -121,7 +121,8 @@ def mutate_doc(doc, rng):
         elif how == "scale" and isinstance(table[key], (int, float)) and not isinstance(table[key], bool):
             # mostly a plausible change (a user's edit), sometimes orders of magnitude or the sign
             f = rng.uniform(0.5, 2.0) if rng.random() < 0.6 else rng.choice([10.0 ** rng.randint(-6, 6), -1.0, 0.0])
-            table[key] = type(table[key])(table[key] * f) if isinstance(table[key], float) else round(table[key] * f)
+            v = table[key]
+            table[key] = v * f if isinstance(v, float) else (round(v * f) if abs(v) < 1e300 else v * 10)
         elif how == "drop":
             del table[key]
         elif how == "add":
