@@ -1,7 +1,7 @@
 """Property-based checks of both case loaders (hypothesis): a shipped case with one field
 replaced by an arbitrary TOML value, an unknown key added, or a key taken out either loads or
 gives the one-line CaseError, never another exception."""
-import math
+import sys
 import tomllib
 from pathlib import Path
 
@@ -13,28 +13,8 @@ from wecpipe.errors import InputError
 from wecpipe.sph import simulate
 
 ROOT = Path(__file__).resolve().parents[1]
-
-
-def toml_value(v):
-    """v written as a TOML value (inline tables and arrays for dicts and lists)."""
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    if isinstance(v, int):
-        return str(v)
-    if isinstance(v, float):
-        return "nan" if math.isnan(v) else ("inf" if v == math.inf else "-inf" if v == -math.inf else repr(v))
-    if isinstance(v, str):
-        return '"' + "".join(c if c.isprintable() and c not in '"\\' else f"\\u{ord(c):04x}" for c in v) + '"'
-    if isinstance(v, list):
-        return "[" + ", ".join(toml_value(x) for x in v) + "]"
-    return "{" + ", ".join(f'"{k}" = {toml_value(x)}' for k, x in v.items()) + "}"
-
-
-def toml_text(doc):
-    top = [f"{k} = {toml_value(v)}" for k, v in doc.items() if not isinstance(v, dict)]
-    tables = [f"[{k}]\n" + "\n".join(f'"{kk}" = {toml_value(vv)}' for kk, vv in v.items())
-              for k, v in doc.items() if isinstance(v, dict)]
-    return "\n".join(top + tables) + "\n"
+sys.path.insert(0, str(ROOT / "benchmarks"))
+from _fuzz_inputs import toml_text  # noqa: E402  (the campaign's writer: one TOML writer for both)
 
 
 # the values a user might type or a script might write: huge and tiny numbers, signs, strings,
