@@ -32,7 +32,6 @@ from ..cases import Case, CaseError
 from ..models.freqdomain import wavenumber
 
 
-
 @dataclass(frozen=True)
 class ForcedHeaveSetup:
     """Everything a run needs, and what a user should see about it (SI units).

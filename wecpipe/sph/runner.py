@@ -22,9 +22,7 @@ CHUNK_WALL = 0.25   # seconds of wall time a chunk of steps aims at (the Ctrl-C 
 
 def _next_chunk(steps, wall):
     """The next chunk's steps: this one's scaled to CHUNK_WALL, at most doubling, 1 to 10,000."""
-    if wall <= 0:
-        return min(2 * steps, 10_000)
-    return max(1, min(10_000, 2 * steps, int(steps * CHUNK_WALL / wall)))
+    return max(1, min(10_000, 2 * steps, int(steps * CHUNK_WALL / max(wall, 1e-9))))
 
 
 def run(sim, t_end, *, every=None, callback=None, progress=None, chunk_steps=1, report_every=1.0):
@@ -33,8 +31,8 @@ def run(sim, t_end, *, every=None, callback=None, progress=None, chunk_steps=1, 
     seconds of wall time (after each chunk when 0).
 
     Steps are taken in chunks inside C++ (GIL released), the first of chunk_steps steps, then
-    sized (doubling at most) to last about CHUNK_WALL seconds, so a Ctrl-C is seen as soon in a run of millions of
-    particles as in a small one. A KeyboardInterrupt stops the loop cleanly after the current
+    sized (doubling at most) to last about CHUNK_WALL seconds, so a Ctrl-C is seen as soon in a
+    run of millions of particles as in a small one. A KeyboardInterrupt stops the loop cleanly after the current
     chunk (stats.interrupted = True); whatever the callbacks wrote stays. The chunks do not
     change the steps taken.
     """
@@ -48,11 +46,11 @@ def run(sim, t_end, *, every=None, callback=None, progress=None, chunk_steps=1, 
         while sim.time < t_end - 1e-12:
             target = min(t_end, next_out)
             while sim.time < target - 1e-12:
-                c0 = _time.perf_counter()
+                began = _time.perf_counter()
                 taken = sim.run_until(target, chunk_steps, t_end)   # the last step meets t_end
                 now = _time.perf_counter()
                 if taken == chunk_steps:   # (a chunk cut short by its target says less)
-                    chunk_steps = _next_chunk(chunk_steps, now - c0)
+                    chunk_steps = _next_chunk(chunk_steps, now - began)
                 if progress and now - last_report >= report_every:
                     rate = (sim.steps - steps0) / max(now - t0, 1e-9)
                     sim_rate = sim.time / max(now - t0, 1e-9)
