@@ -5,11 +5,16 @@ surface with linear theory's velocity field at zero elevation,
   u = -(a g k / w) cosh(k z) / cosh(k d) sin(k x),  w_z = (a g k / w) sinh(k z) / cosh(k d) cos(k x)
 (z from the bottom), so that eta(x, t) = a sin(w t) cos(k x). A box of fine particles
 (dp / 2) spans the middle third of the tank from a third of the depth to above the surface:
-the horizontal velocity's antinode at x = L / 2 runs through it and its side edges. The wall
-gauge's record gives the period (zero crossings) and the decay (ratio of successive peak
-magnitudes), for the uniform coarse, uniform fine and two-level runs.
+the horizontal velocity's antinode at x = L / 2 runs through it and its side edges.
 
-  python benchmarks/refine_standing_wave.py [--d-over-dp 12.5] [--periods 3] [--json out.json]
+The mode's amplitude is the projection of the active particles' velocity on the mode's own
+velocity field (mass-weighted; the modes of the tank are orthogonal in that product, so the
+third mode, strong near the walls, does not enter); a damped sinusoid fitted to its record
+gives the period and the decay per period. A free-surface gauge near a wall mixes the modes:
+over three periods its zero crossings put the period several per cent away from the mode's.
+The tank's walls are mDBC (the forced heave's boundary; `--boundary dbc` for the plain form).
+
+  python benchmarks/refine_standing_wave.py [--d-over-dp 12.5] [--periods 4] [--coefh 1.0] [--json out.json]
 
 The two-level run is made twice: passive velocities by the Shepard average (the default) and
 to first order (refine_velocity = "mls").
@@ -17,6 +22,7 @@ to first order (refine_velocity = "mls").
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import math
 import sys
@@ -24,6 +30,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+from scipy.optimize import curve_fit
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from wecpipe import sph  # noqa: E402
@@ -32,73 +39,94 @@ from wecpipe.sph import refine  # noqa: E402
 L, DEPTH, A = 1.0, 0.5, 0.01
 
 
-def _tank(dp, levels, velocity="shepard"):
+def _tank(dp, levels, velocity="shepard", boundary="mdbc", coefh=1.0):
     k = math.pi / L
     w = math.sqrt(9.81 * k * math.tanh(k * DEPTH))
     box = ((L / 3, 0.0, DEPTH / 3), (2 * L / 3, 0.0, DEPTH + 0.1))
-    st = sph.SolverSettings(dim=2, dp=dp, c0=20 * math.sqrt(9.81 * DEPTH), lo=(0, 0, 0), hi=(L, 0, 1.6 * DEPTH),
+    lo, hi = (0.0, 0.0, 0.0), (L, 0.0, 1.6 * DEPTH)
+    st = sph.SolverSettings(dim=2, dp=dp, c0=20 * math.sqrt(9.81 * DEPTH), coefh=coefh, lo=lo, hi=hi,
+                            boundary=boundary,
                             refine_box=box if levels else (), refine_velocity=velocity)
-    coarse = sph.lattice((0, 0, 0), (L, 0, DEPTH), dp, 2)
-    ref = refine.Refinement(box[0], box[1], dp, 2)
-    wa = sph.box_walls((0, 0, 0), (L, 0, 1.6 * DEPTH), dp, 2, sph.wall_layers(dp, 2))
+    coarse = sph.lattice(lo, (L, 0, DEPTH), dp, 2)
+    ref = refine.Refinement(box[0], box[1], dp, 2, coefh=coefh)
+    wa = sph.box_walls(lo, hi, dp, 2, sph.wall_layers(dp, 2, coefh))
+    walls = (wa, 1, -1, sph.box_wall_ghosts(wa, lo, hi, 2) if boundary == "mdbc" else None)
     if levels:
-        ps = refine.two_level_set(coarse, [(wa, 1, -1)], ref, 1000.0, 9.81, st.eos_b, DEPTH)
+        ps = refine.two_level_set(coarse, [walls], ref, 1000.0, 9.81, st.eos_b, DEPTH)
     else:
-        ps = sph.assemble([(coarse, 0, -1), (wa, 1, -1)], dp, 2, 1000.0, 9.81, st.eos_b, DEPTH)
+        ps = sph.assemble([(coarse, 0, -1), walls], dp, 2, 1000.0, 9.81, st.eos_b, DEPTH)
     level = ps.level if levels else np.zeros(ps.n, np.int32)
     x, z = ps.pos[:, 0], ps.pos[:, 2]
     amp = A * 9.81 * k / w / math.cosh(k * DEPTH)
     fl = ps.kind == 0
     ps.vel[fl, 0] = -amp * np.cosh(k * z[fl]) * np.sin(k * x[fl])
     ps.vel[fl, 2] = amp * np.sinh(k * z[fl]) * np.cos(k * x[fl])
-    return st, ps, ref, 2 * math.pi / w, int(np.sum(level[fl] == 0)), int(np.sum(level[fl] == 1))
+    return st, ps, 2 * math.pi / w, int(np.sum(level[fl] == 0)), int(np.sum(level[fl] == 1))
 
 
-def run(dp, periods, levels, velocity="shepard"):
-    st, ps, ref, period, n_coarse, n_fine = _tank(dp, levels, velocity)
+def modal_amplitude(sim, k):
+    """The first mode's amplitude in the active fluid: sum m u.f / sum m f.f, f the mode's
+    velocity field up to a constant (each place counted once: passive particles left out)."""
+    a = sim.arrays()
+    fl = (np.asarray(a["kind"]) == 0) & (np.asarray(sim.passive()) == 0)
+    m, x, z = (np.asarray(a[c])[fl] for c in ("mass", "x", "z"))
+    fu, fw = -np.cosh(k * z) * np.sin(k * x), np.sinh(k * z) * np.cos(k * x)
+    return float(np.sum(m * (np.asarray(a["vx"])[fl] * fu + np.asarray(a["vz"])[fl] * fw)) / np.sum(m * (fu * fu + fw * fw)))
+
+
+def damped_fit(t, q, period):
+    """Period, decay per period and the rms misfit over the amplitude of
+    q = exp(-g t) (A cos w t + B sin w t), started from linear theory's w."""
+    def f(t, a, b, g, w):
+        return np.exp(-g * t) * (a * np.cos(w * t) + b * np.sin(w * t))
+    p, _ = curve_fit(f, t, q, p0=[q[0], 0.0, 0.1, 2 * math.pi / period])
+    per = 2 * math.pi / abs(p[3])
+    return per, math.exp(-p[2] * per), float(np.sqrt(np.mean((f(t, *p) - q) ** 2)) / math.hypot(p[0], p[1]))
+
+
+def run(dp, periods, levels, velocity="shepard", boundary="mdbc", coefh=1.0):
+    st, ps, period, n_coarse, n_fine = _tank(dp, levels, velocity, boundary, coefh)
     sim = sph.make_simulation(st, ps)
-    gauge = np.array([0.05 * L])
-    times, eta = [], []
+    k = math.pi / L
+    times, q = [], []
     t0 = time.perf_counter()
-    every = period / 40
     t = 0.0
     while t < periods * period:
-        t += every
+        t += period / 40
         sph.run(sim, t)
         times.append(sim.time)
-        eta.append(float(sim.surface_elevation(gauge, np.zeros(1), 0.0, 1.5 * DEPTH)[0]) - DEPTH)
+        q.append(modal_amplitude(sim, k))
     wall = time.perf_counter() - t0
-    times, eta = np.asarray(times), np.asarray(eta)
-    eta = eta - np.mean(eta)
-    up = np.flatnonzero((eta[:-1] < 0) & (eta[1:] >= 0))
-    tc = times[up] - eta[up] * (times[up + 1] - times[up]) / (eta[up + 1] - eta[up])
-    per = float(np.mean(np.diff(tc))) if len(tc) > 1 else math.nan
-    peaks = [np.max(np.abs(eta[(times >= i * period / 2) & (times < (i + 1) * period / 2)]))
-             for i in range(int(2 * periods))]
-    decay = float(np.exp(np.mean(np.diff(np.log(peaks[1:]))) * 2)) if len(peaks) > 2 else math.nan
-    return {"levels": levels, "velocity": velocity if levels else None, "dp": dp, "particles": int(ps.n), "coarse": n_coarse, "fine": n_fine,
-            "period": per, "period_theory": period, "decay_per_period": decay, "wall_s": wall, "steps": int(sim.steps)}
+    per, decay, misfit = damped_fit(np.asarray(times), np.asarray(q), period)
+    return {"levels": levels, "velocity": velocity if levels else None, "boundary": boundary, "coefh": coefh, "dp": dp,
+            "particles": int(ps.n), "coarse": n_coarse, "fine": n_fine, "period": per, "period_theory": period,
+            "decay_per_period": decay, "fit_misfit": misfit, "wall_s": wall, "steps": int(sim.steps)}
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--d-over-dp", type=float, default=12.5, help="depth over the coarse spacing")
-    ap.add_argument("--periods", type=float, default=3.0)
+    ap.add_argument("--periods", type=float, default=4.0)
+    ap.add_argument("--boundary", choices=("mdbc", "dbc"), default="mdbc")
+    ap.add_argument("--coefh", type=float, default=1.0, help="h = coefh sqrt(2) dp (1.0: forced heave; 2.0: the wave tank)")
     ap.add_argument("--json", type=Path)
     a = ap.parse_args(argv)
     dp = DEPTH / a.d_over_dp
-    rows = {"coarse": run(dp, a.periods, False), "two_level": run(dp, a.periods, True, "shepard"),
-            "two_level_mls": run(dp, a.periods, True, "mls"), "fine": run(dp / 2, a.periods, False)}
-    for name, r in rows.items():
-        print(f"{name:10s} particles {r['particles']:6d}  period {r['period']:.4f} s (linear {r['period_theory']:.4f})"
-              f"  decay/period {r['decay_per_period']:.4f}  wall {r['wall_s']:.1f} s")
+    rows = {"coarse": run(dp, a.periods, False, boundary=a.boundary, coefh=a.coefh),
+            "two_level": run(dp, a.periods, True, "shepard", a.boundary, a.coefh),
+            "two_level_mls": run(dp, a.periods, True, "mls", a.boundary, a.coefh),
+            "fine": run(dp / 2, a.periods, False, boundary=a.boundary, coefh=a.coefh)}
     f = rows["fine"]
-    for name in ("coarse", "two_level", "two_level_mls"):
-        t = rows[name]
-        print(f"{name} against fine: period {t['period'] / f['period'] - 1:+.2%}, decay per period "
-              f"{t['decay_per_period'] / f['decay_per_period'] - 1:+.2%}")
+    for name, r in rows.items():
+        print(f"{name:13s} particles {r['particles']:6d}  period {r['period']:.4f} s "
+              f"({r['period'] / r['period_theory'] - 1:+.2%} of linear {r['period_theory']:.4f}, "
+              f"{r['period'] / f['period'] - 1:+.2%} of fine)  decay/period {r['decay_per_period']:.4f} "
+              f"({r['decay_per_period'] / f['decay_per_period'] - 1:+.2%} of fine)  misfit {r['fit_misfit']:.3f}"
+              f"  wall {r['wall_s']:.1f} s")
     if a.json:
-        a.json.write_text(json.dumps(rows, indent=2))
+        tmp = a.json.with_suffix(a.json.suffix + ".tmp")
+        tmp.write_text(json.dumps(rows, indent=2))
+        tmp.replace(a.json)
 
 
 if __name__ == "__main__":

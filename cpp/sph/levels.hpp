@@ -26,7 +26,7 @@ namespace wec::sph {
 // fitted to first order with kernel weights (the moment matrix of mdbc_wall_density); the
 // Shepard average where the matrix is singular, and for the velocity unless
 // Params::refine_mls_velocity (first order there made a standing wave through the box's edges
-// grow, the Shepard average damps it: benchmarks/refine_standing_wave.py, docs/refinement.md).
+// grow, the Shepard average keeps it bounded: benchmarks/refine_standing_wave.py, docs/refinement.md).
 // add(vol, w, fk, dx, dy, dz, f) is called per pair.
 struct MlsFit {
     double m[4][4] = {{0}}, rhs[4][4] = {{0}};   // rhs[field][row]

@@ -61,8 +61,8 @@ class SolverSettings:
     # two resolution levels (refine.py, cpp/sph/levels.hpp): the refinement box (lo, hi), where
     # the fine particles (ParticleSet.level 1) are active; () for one level
     refine_box: tuple = ()
-    # the passive particles' velocity: "shepard" (stable, damps a wave crossing the box edges)
-    # or "mls" (first order; made such a wave grow: docs/refinement.md)
+    # the passive particles' velocity: "shepard" (stable; a wave through the box edges keeps
+    # its period within 3-4 %) or "mls" (first order; made such a wave grow: docs/refinement.md)
     refine_velocity: str = "shepard"
     # shifting of the passive particles within their level, per step, in h^2 (0: none). 0.01 let
     # the axisymmetric forced heave of docs/refinement.md run (without it a void opened under
