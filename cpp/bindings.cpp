@@ -181,6 +181,9 @@ static void bind_simulation_setup(SimClass& c) {
                  s.set_levels(ivec(level), lo, hi);
              }, py::arg("level"), py::arg("lo"), py::arg("hi"),
              "two resolution levels: each particle's level (0, 1) in id order and the refinement box")
+        .def("set_level_overlap", [](Simulation& s, std::vector<double> lo, std::vector<double> hi) {
+                 s.set_level_overlap(lo, hi);
+             }, py::arg("lo"), py::arg("hi"), "two levels: the box inside which coarse particles are passive")
         .def("passive", [](Simulation& s) { return arr(s.passive()); })
         .def("set_ghosts", [](Simulation& s, Arr ox, Arr oy, Arr oz) { s.set_ghosts(vec(ox), vec(oy), vec(oz)); },
              "mDBC ghost-node offsets r_ghost - r_k per particle, in the original order (0 0 0: none)")

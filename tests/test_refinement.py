@@ -1,5 +1,7 @@
 """Two resolution levels (SPEC section 9, wecpipe/sph/refine.py, cpp/sph/levels.hpp)."""
 import math
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -8,6 +10,8 @@ from wecpipe import sph
 from wecpipe.sph import refine
 
 from test_sph_core import _dam_break, _forced_heave_sim, _periodic_box_sim
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
 
 
 @pytest.mark.parametrize("make,steps", [(lambda: _dam_break(2, 0.01, boundary="mdbc", half_pairs=False), 30),
@@ -163,3 +167,55 @@ def test_rebuild_adds_children_and_carries_the_run_on():
     same, res2 = refine.rebuild(new, ps, ref, lambda p: sph.make_simulation(st, p))
     assert same is new and res2.created == 0 and res2.removed == 0
     new.step()
+
+
+def test_overlap_box_moves_in_only_the_sides_that_lie_in_the_water():
+    # A box through the surface of a tank [0, 1] x [0, 0.5]: its two sides and its bottom lie in
+    # the water and move in by the width; its top (above the surface) stays. A box reaching past
+    # the tank's left wall (or an axis) keeps that side.
+    ref = refine.Refinement((0.3, 0.0, 0.2), (0.7, 0.0, 0.6), 0.04, 2)
+    lo, hi = refine.overlap_box(ref, 0.05, (0.0, 0.0, 0.0), (1.0, 0.0, 0.5))
+    assert lo == pytest.approx((0.35, 0.0, 0.25)) and hi == pytest.approx((0.65, 0.0, 0.6))
+    ref = refine.Refinement((-0.1, 0.0, 0.2), (0.7, 0.0, 0.6), 0.04, 2)
+    lo, hi = refine.overlap_box(ref, 0.05, (0.0, 0.0, 0.0), (1.0, 0.0, 0.5))
+    assert lo[0] == -0.1 and hi[0] == pytest.approx(0.65)
+
+
+def test_overlap_band_is_active_on_both_levels():
+    # With an inner box, fine particles are passive outside the refinement box and coarse ones
+    # only inside the inner box: in the band between, both levels are active. An inner box that
+    # leaves the refinement box is refused.
+    width, depth, dp = 0.5, 0.25, 0.025
+    lo, hi = (0.15, 0.0, 0.075), (0.35, 0.0, 0.175)
+    ilo, ihi = (0.2, 0.0, 0.1), (0.3, 0.0, 0.175)
+    sim, ps, level = _two_level_tank(width, depth, dp, lo, hi)
+    sim.set_level_overlap(list(ilo), list(ihi))
+    a = sim.arrays()
+    lv = level[a["id"]]
+    fl = a["kind"] == 0
+    passive = np.asarray(sim.passive()) == 1
+    in_box = refine.Refinement(lo, hi, dp, 2).inside(np.c_[a["x"], a["y"], a["z"]])
+    in_inner = refine.Refinement(ilo, ihi, dp, 2).inside(np.c_[a["x"], a["y"], a["z"]])
+    assert np.array_equal(passive[fl & (lv == 1)], ~in_box[fl & (lv == 1)])
+    assert np.array_equal(passive[fl & (lv == 0)], in_inner[fl & (lv == 0)])
+    band = fl & in_box & ~in_inner
+    assert np.any(band & (lv == 0) & ~passive) and np.any(band & (lv == 1) & ~passive)
+    with pytest.raises(ValueError, match="within the refinement box"):
+        sim.set_level_overlap([0.1, 0.0, 0.1], list(ihi))
+
+
+def test_standing_wave_through_an_overlap_band_keeps_its_period_and_decay():
+    # The first sloshing mode of benchmarks/refine_standing_wave.py (1 m x 0.5 m, d/dp 12.5
+    # coarse, the fine box through the surface, 3 periods), with the first-order (MLS) velocity
+    # and an overlap band of 1.5 coarse h: its period and decay per period within 2 % (the
+    # issue's bound) of the uniform run's. The uniform runs at d/dp 12.5 and 25 agree within
+    # 0.2 % in both, so the coarse one stands for the fine one here. Measured: -0.2 % and -0.7 %
+    # (4 periods against the fine run: -0.04 % and -0.5 %). Without the band this wave grows by
+    # 22 % a period (docs/refinement.md).
+    import refine_standing_wave as bench
+    dp = bench.DEPTH / 12.5
+    uniform = bench.run(dp, 3, False)
+    two = bench.run(dp, 3, True, "mls", overlap=1.5)
+    assert two["period"] == pytest.approx(uniform["period"], rel=0.02)
+    assert two["decay_per_period"] == pytest.approx(uniform["decay_per_period"], rel=0.02)
+    assert two["fit_misfit"] < 0.02

@@ -64,14 +64,15 @@ protected:
 
     bool two_levels() const { return p.refine_on && level.size() == size() && !level.empty(); }
 
-    bool in_refine_box(std::int64_t a) const {
+    bool in_box(std::int64_t a, const double* lo, const double* hi) const {
         const double c[3] = {x[a], y[a], z[a]};
         for (int d = 0; d < 3; ++d) {
             if (p.dim == 2 && d == 1) continue;
-            if (c[d] < p.refine_lo[d] || c[d] > p.refine_hi[d]) return false;
+            if (c[d] < lo[d] || c[d] > hi[d]) return false;
         }
         return true;
     }
+    bool in_refine_box(std::int64_t a) const { return in_box(a, p.refine_lo, p.refine_hi); }
 
     bool is_passive(std::int64_t a) const { return !passive_.empty() && passive_[a]; }
 
@@ -83,7 +84,8 @@ protected:
         passive_.assign(n, 0);
 #pragma omp parallel for schedule(static)
         for (std::int64_t a = 0; a < n; ++a)
-            if (kind[a] == FLUID) passive_[a] = (level[a] == 1) != in_refine_box(a) ? 1 : 0;
+            if (kind[a] == FLUID)
+                passive_[a] = level[a] == 1 ? !in_refine_box(a) : in_box(a, p.refine_in_lo, p.refine_in_hi);
     }
 
     // The passive particles' density and velocity from the other level's active particles

@@ -67,6 +67,10 @@ struct Params {
     // active inside the box [refine_lo, refine_hi] (y ignored in 2D), coarse ones outside it
     bool refine_on = false;
     double refine_lo[3] = {0, 0, 0}, refine_hi[3] = {0, 0, 0};
+    // coarse particles passive only inside [refine_in_lo, refine_in_hi] (the box by default): an
+    // overlap band where both levels are active, so that every passive particle's interpolation
+    // draws on a full kernel of the other level (levels.hpp)
+    double refine_in_lo[3] = {0, 0, 0}, refine_in_hi[3] = {0, 0, 0};
     double refine_shift = 0.0;   // passive particles' shifting coefficient per step (levels.hpp; 0: none)
     bool refine_mls_velocity = false;   // passive velocities to first order (else Shepard; levels.hpp)
 };

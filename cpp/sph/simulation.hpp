@@ -105,9 +105,22 @@ public:
             if (l != 0 && l != 1) throw std::invalid_argument("set_levels: a level is 0 (coarse) or 1 (fine)");
             level[a] = l;
         }
-        for (int d = 0; d < 3; ++d) { p.refine_lo[d] = lo[d]; p.refine_hi[d] = hi[d]; }
+        for (int d = 0; d < 3; ++d) {
+            p.refine_lo[d] = p.refine_in_lo[d] = lo[d];
+            p.refine_hi[d] = p.refine_in_hi[d] = hi[d];
+        }
         p.refine_on = true;
         sort();
+        interpolate_passive();
+    }
+    // the box inside which coarse particles are passive (levels.hpp; within the refinement box)
+    void set_level_overlap(const std::vector<double>& lo, const std::vector<double>& hi) {
+        if (lo.size() != 3 || hi.size() != 3) throw std::invalid_argument("set_level_overlap: a box of 3 + 3 bounds");
+        for (int d = 0; d < 3; ++d) {
+            if (lo[d] < p.refine_lo[d] || hi[d] > p.refine_hi[d] || lo[d] > hi[d])
+                throw std::invalid_argument("set_level_overlap: the inner box must lie within the refinement box");
+            p.refine_in_lo[d] = lo[d]; p.refine_in_hi[d] = hi[d];
+        }
         interpolate_passive();
     }
     std::vector<int> passive() {

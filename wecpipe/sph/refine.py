@@ -67,6 +67,24 @@ class Refinement:
         return ok
 
 
+def overlap_box(ref: Refinement, width, fluid_lo, fluid_hi):
+    """The box inside which the coarse particles are passive (SolverSettings.refine_inner_box):
+    ref's box moved in by `width` [m] on each side that lies within the fluid's extent
+    [fluid_lo, fluid_hi] (not at an axis, a symmetry plane or above the surface). The band in
+    between is active on both levels, so a passive particle near an edge interpolates from a
+    full kernel of the other level's active particles (the overlapping domains of Schwarz's
+    method; docs/refinement.md). Returns (lo, hi)."""
+    lo, hi = list(ref.lo), list(ref.hi)
+    for d in (0, 1, 2):
+        if ref.dim == 2 and d == 1:
+            continue
+        if fluid_lo[d] < ref.lo[d] < fluid_hi[d]:
+            lo[d] = ref.lo[d] + width
+        if fluid_lo[d] < ref.hi[d] < fluid_hi[d]:
+            hi[d] = ref.hi[d] - width
+    return tuple(lo), tuple(hi)
+
+
 def _offsets(dim):
     """The 2^dim quarter-cell directions."""
     if dim == 2:

@@ -61,6 +61,10 @@ class SolverSettings:
     # two resolution levels (refine.py, cpp/sph/levels.hpp): the refinement box (lo, hi), where
     # the fine particles (ParticleSet.level 1) are active; () for one level
     refine_box: tuple = ()
+    # the box (lo, hi) within refine_box inside which the coarse particles are passive; () for
+    # refine_box itself. The band between is active on both levels, so that every passive
+    # particle's interpolation draws on a full kernel of the other level (refine.overlap_box)
+    refine_inner_box: tuple = ()
     # the passive particles' velocity: "shepard" (stable; a wave through the box edges keeps
     # its period within 3-4 %) or "mls" (first order; made such a wave grow: docs/refinement.md)
     refine_velocity: str = "shepard"
@@ -145,4 +149,7 @@ def make_simulation(settings: SolverSettings, particles: ParticleSet):
             raise ValueError("particles with levels need SolverSettings.refine_box")
         lo, hi = settings.refine_box
         sim.set_levels(np.asarray(ps.level, np.int32), [float(v) for v in lo], [float(v) for v in hi])
+        if settings.refine_inner_box:
+            ilo, ihi = settings.refine_inner_box
+            sim.set_level_overlap([float(v) for v in ilo], [float(v) for v in ihi])
     return sim
