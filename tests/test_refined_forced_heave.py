@@ -95,6 +95,8 @@ def test_refinement_input_errors_are_one_line(tmp_path):
     cases = [("[refinement]\nmargin = -1\n", ["--dim", "2"], "refinement.margin = -1.0: must be > 0"),
              ("[refinement]\nvelocity = \"linear\"\n", ["--dim", "2"], "refinement.velocity"),
              ("[refinement]\nshift = 0.5\n", ["--dim", "2"], "refinement.shift = 0.5: must be <= 0.1"),
+             ("[refinement]\noverlap = -1\n", ["--dim", "2"], "refinement.overlap = -1.0: must be >= 0"),
+             ("[refinement]\noverlap = 1\n", ["--dim", "2"], "refinement.overlap = 1: the band leaves the body"),
              ("", ["--dim", "2", "--refine", "--d-over-dp", "10"], "leaves no room for a refinement box"),
              ("", ["--dim", "axi", "--refine", "--remesh"], "remesh with refinement")]
     for i, (extra, opts, match) in enumerate(cases):
@@ -106,3 +108,24 @@ def test_refinement_input_errors_are_one_line(tmp_path):
         assert r.exit_code == 2, (match, r.output)
         assert match in r.stderr and len(r.stderr.strip().splitlines()) == 1 and "Traceback" not in r.output
         assert not (tmp_path / "never").exists()
+
+
+def test_overlap_band_sets_the_inner_box_and_names_its_runs():
+    # [refinement] overlap = 0.5 on the 2D quarter section in a 0.6 m deep tank (D/dp 10 at the
+    # body): the coarse level is passive inside the box moved in by 0.5 coarse h at its side and
+    # bottom, which lie in the water; the symmetry plane's side and the top above the surface
+    # stay. The band's runs carry the inner box in their key; without a band the key is the one
+    # of the levels alone (runs made before the band keep theirs).
+    from wecpipe.forced_heave.store import _refinement_key
+    case = parse_case(SECTION.format(period=0.8, periods=2, analysis=1, tank=0.75, damp=0.35)
+                      .replace("depth = 0.3", "depth = 0.6"), "s.toml")
+    fs = refined.setup(case, Refinement(overlap=0.5), dim=2, quarter=True, d_over_dp=10)
+    r = fs.refinement
+    h0 = sph.smoothing_length(r["dp_coarse"], 2)
+    np.testing.assert_allclose(r["inner_hi"][0], r["box_hi"][0] - 0.5 * h0, rtol=1e-12)
+    np.testing.assert_allclose(r["inner_lo"][2], r["box_lo"][2] + 0.5 * h0, rtol=1e-12)
+    assert r["inner_lo"][0] == r["box_lo"][0] and r["inner_hi"][2] == r["box_hi"][2]
+    assert fs.settings.refine_inner_box == (tuple(r["inner_lo"]), tuple(r["inner_hi"]))
+    plain = refined.setup(case, Refinement(), dim=2, quarter=True, d_over_dp=10)
+    assert set(_refinement_key(plain.refinement)) == {"dp_coarse", "box_lo", "box_hi", "shift", "velocity"}
+    assert _refinement_key(r)["inner_hi"] == r["inner_hi"]

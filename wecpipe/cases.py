@@ -182,10 +182,13 @@ class Refinement:
     coarse level (half the D/dp) the rest of the tank. shift: the passive particles' shifting
     within their level (0.01, the default, keeps the axisymmetric run from opening a void under
     the box; 0 leaves them where the other level's velocity takes them); velocity: how a passive
-    particle's velocity is taken from the other level ("shepard", the default, or "mls")."""
+    particle's velocity is taken from the other level ("shepard", the default, or "mls");
+    overlap: a band inside the box's edges where both levels are active, in coarse smoothing
+    lengths (0, the default: none; docs/refinement.md, "An overlap band")."""
     margin: float = 1.0
     shift: float = 0.01
     velocity: str = "shepard"
+    overlap: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -395,8 +398,9 @@ def _refinement(fname, raw):
     margin = s.number("margin", Refinement.margin, gt=0, le=20, unit="body diameters")
     shift = s.number("shift", Refinement.shift, ge=0, le=0.1)
     velocity = s.choice("velocity", Refinement.velocity, ("shepard", "mls"))
+    overlap = s.number("overlap", Refinement.overlap, ge=0, le=10, unit="coarse smoothing lengths")
     s.finish()
-    return Refinement(margin, shift, velocity)
+    return Refinement(margin, shift, velocity, overlap)
 
 
 def _time_domain(fname, raw, water, body):

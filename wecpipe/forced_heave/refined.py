@@ -55,6 +55,26 @@ def refinement_box(case, coarse, fine, margin):
     return lo, hi, refine.Refinement(lo, hi, coarse.dp, coarse.dim, coefh=coarse.settings.coefh)
 
 
+def inner_box(case, coarse_particles, ref, overlap, amplitude):
+    """The box inside which the coarse level is passive, `overlap` coarse smoothing lengths in
+    from the box's sides that lie in the water (refine.overlap_box); None without an overlap.
+    The body keeps a coarse kernel of passive coarse fluid round it at its lowest, so no
+    active coarse particle comes within reach of the body, which it does not see."""
+    if overlap <= 0:
+        return None
+    fl = coarse_particles.pos[coarse_particles.kind == sph.FLUID]
+    half = 0.5 * ref.dp
+    lo, hi = refine.overlap_box(ref, overlap * ref.h, fl.min(axis=0) - half, fl.max(axis=0) + half)
+    b, reach = case.body, 2.0 * ref.h
+    lowest = -b.draft - amplitude
+    if hi[0] < b.radius + reach or lo[2] > lowest - reach:
+        raise CaseError(f"refinement.overlap = {overlap:g}: the band leaves the body less than a coarse kernel "
+                        f"({reach:.3g} m) of passive coarse fluid (side at {hi[0]:.3g} m against the body's "
+                        f"{b.radius:.3g} m, bottom at {lo[2]:.3g} m against the body's lowest {lowest:.3g} m); "
+                        "a smaller overlap or a larger refinement.margin gives room")
+    return lo, hi
+
+
 def two_level(case, coarse, fine, refinement: CaseRefinement) -> geometry.ForcedHeaveSetup:
     """The two-level set-up from the coarse and fine one-level set-ups of the same point."""
     lo, hi, ref = refinement_box(case, coarse, fine, refinement.margin)
@@ -67,8 +87,9 @@ def two_level(case, coarse, fine, refinement: CaseRefinement) -> geometry.Forced
     level = np.concatenate([np.full(int(m.sum()), lv, np.int32) for _p, m, lv in parts])
     ps = sph.ParticleSet(cat["pos"], cat["vel"], cat["rho"], cat["mass"], cat["kind"], cat["body"], pc.nbodies,
                          cat["ghost"], refine.smoothing(level, ref), level)
+    inner = inner_box(case, pc, ref, refinement.overlap, fine.amplitude)
     st = dataclasses.replace(coarse.settings, refine_box=(lo, hi), refine_shift=refinement.shift,
-                             refine_velocity=refinement.velocity)
+                             refine_velocity=refinement.velocity, refine_inner_box=inner or ())
     fluid = ps.kind == sph.FLUID
     n_coarse, n_fine = int(np.sum(fluid & (level == refine.COARSE))), int(np.sum(fluid & (level == refine.FINE)))
     counts = {"fluid": n_coarse + n_fine, "wall": ps.count(sph.WALL), "body": ps.count(sph.MOVING), "total": ps.n,
@@ -77,6 +98,8 @@ def two_level(case, coarse, fine, refinement: CaseRefinement) -> geometry.Forced
     info = {"dp_fine": fine.dp, "dp_coarse": coarse.dp, "d_over_dp_fine": D / fine.dp,
             "d_over_dp_coarse": D / coarse.dp, "box_lo": list(lo), "box_hi": list(hi), "guard_band": ref.band,
             "margin": refinement.margin, "shift": refinement.shift, "velocity": refinement.velocity,
+            "overlap": refinement.overlap, "inner_lo": list(inner[0]) if inner else list(lo),
+            "inner_hi": list(inner[1]) if inner else list(hi),
             "particles": {"coarse_fluid": n_coarse, "fine_fluid": n_fine}}
     return dataclasses.replace(fine, particles=ps, settings=st, half_width=coarse.half_width,
                                damping_length=coarse.damping_length, counts=counts, refinement=info)

@@ -72,6 +72,17 @@ def load_checkpoint(path, key, n=None):
         return None
 
 
+def _refinement_key(r):
+    """The levels' part of a run key (None for one level); the inner box only where there is an
+    overlap band, so the keys of runs without one stand."""
+    if not r:
+        return None
+    key = {k: r[k] for k in ("dp_coarse", "box_lo", "box_hi", "shift", "velocity")}
+    if r.get("overlap", 0.0) > 0:
+        key |= {"inner_lo": r["inner_lo"], "inner_hi": r["inner_hi"]}
+    return key
+
+
 def run_key(case, fs, alpha, periods):
     """A run's key: a versioned hash of every input that changes its result. The case hash
     covers the case's physics, with the body lattice and ring remeshing the run uses (the
@@ -85,7 +96,7 @@ def run_key(case, fs, alpha, periods):
               "omega": fs.omega, "a": fs.amplitude, "alpha": alpha, "periods": periods,
               "boundary": fs.settings.boundary, "cleared": fs.cleared,
               "axis_alpha": fs.settings.axis_alpha if fs.axisymmetric else 0.0,
-              "refinement": {k: r[k] for k in ("dp_coarse", "box_lo", "box_hi", "shift", "velocity")} if r else None}
+              "refinement": _refinement_key(r)}
     payload = json.dumps(fields, sort_keys=True)
     return hashlib.sha256(payload.encode()).hexdigest()[:16]
 

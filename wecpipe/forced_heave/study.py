@@ -117,8 +117,13 @@ def _announce(case, fs, periods, b33_bem, as_json):
         echo("  " + refined.describe(fs), as_json)
         echo("  warning: two resolution levels are experimental (docs/refinement.md): on cylinder2's "
              "axisymmetric run at D/dp 24 B33 came within 1 % and A33 within 5 % of the uniform fine run, "
-             "but at D/dp 50 Cd came 18 % high with seven times the per-period spread; a wave that "
+             "but at D/dp 50 Cd came 18 % high with seven times the per-period spread (5 % high with an "
+             "overlap band, the MLS velocity and no shift); a wave that "
              "crosses the box's edges is carried less well than on one level", as_json)
+        if fs.refinement.get("overlap", 0.0) > 0 and fs.refinement["shift"] > 0:
+            echo("  warning: an overlap band with the passive shifting on (refinement.shift > 0) drained the fine "
+                 "level out of the box in cylinder2's axisymmetric run; with shift = 0 it ran through "
+                 "(docs/refinement.md, 'An overlap band')", as_json)
     bad = {k: v for k, v in fs.offsets.items() if v > 0.25}
     if bad:
         what = " and ".join(f"its {k} {v:.2f} dp" for k, v in bad.items())
@@ -173,6 +178,8 @@ def _run_point(case, fs, *, visc_alpha, b33_source, bem_at, periods, n_analysis,
         tag += f"_{fs.settings.boundary}"
     if fs.refinement:   # two levels: the coarse level's D/dp
         tag += f"_coarse{fs.refinement['d_over_dp_coarse']:.4g}"
+        if fs.refinement.get("overlap", 0.0) > 0:   # the band's runs beside those without it
+            tag += f"_ov{fs.refinement['overlap']:g}"
     point = point_tag(case, fs)
     tag += point
     main_tag = tag + ("_inviscid" if visc_alpha == 0 else f"_alpha{visc_alpha:g}")
