@@ -65,17 +65,17 @@ def _tank(dp, levels, velocity="shepard", boundary="mdbc", coefh=1.0, box="surfa
     fl = ps.kind == 0
     ps.vel[fl, 0] = -amp * np.cosh(k * z[fl]) * np.sin(k * x[fl])
     ps.vel[fl, 2] = amp * np.sinh(k * z[fl]) * np.cos(k * x[fl])
-    return st, ps, 2 * math.pi / w, int(np.sum(level[fl] == 0)), int(np.sum(level[fl] == 1))
+    return st, ps, ref, 2 * math.pi / w, int(np.sum(level[fl] == 0)), int(np.sum(level[fl] == 1))
 
 
-def modal_amplitude(sim, k, level=None, box=None):
+def modal_amplitude(sim, k, level=None, ref=None):
     """The first mode's amplitude in the fluid: sum m u.f / sum m f.f, f the mode's velocity
     field up to a constant. Each place is counted once: with two levels (`level` by particle
-    id, the refinement `box`), the fine particles inside the box and the coarse ones outside."""
+    id, `ref` the refine.Refinement), the fine particles inside the box and the coarse ones
+    outside."""
     a = sim.arrays()
     fl = np.asarray(a["kind"]) == 0
     if level is not None:
-        ref = refine.Refinement(box[0], box[1], 1.0, 2)
         fl &= (np.asarray(level)[np.asarray(a["id"])] == 1) == ref.inside(np.c_[a["x"], a["y"], a["z"]])
     m, x, z = (np.asarray(a[c])[fl] for c in ("mass", "x", "z"))
     fu, fw = -np.cosh(k * z) * np.sin(k * x), np.sinh(k * z) * np.cos(k * x)
@@ -94,7 +94,7 @@ def damped_fit(t, q, period):
 
 
 def run(dp, periods, levels, velocity="shepard", boundary="mdbc", coefh=1.0, box="surface", overlap=0.0):
-    st, ps, period, n_coarse, n_fine = _tank(dp, levels, velocity, boundary, coefh, box, overlap)
+    st, ps, ref, period, n_coarse, n_fine = _tank(dp, levels, velocity, boundary, coefh, box, overlap)
     sim = sph.make_simulation(st, ps)
     k = math.pi / L
     times, q = [], []
@@ -104,7 +104,7 @@ def run(dp, periods, levels, velocity="shepard", boundary="mdbc", coefh=1.0, box
         t += period / 40
         sph.run(sim, t)
         times.append(sim.time)
-        q.append(modal_amplitude(sim, k, ps.level, st.refine_box) if levels else modal_amplitude(sim, k))
+        q.append(modal_amplitude(sim, k, ps.level, ref) if levels else modal_amplitude(sim, k))
     wall = time.perf_counter() - t0
     per, decay, misfit = damped_fit(np.asarray(times), np.asarray(q), period)
     return {"levels": levels, "velocity": velocity if levels else None, "boundary": boundary, "coefh": coefh,

@@ -4,7 +4,8 @@
 // whole domain. A particle interacts with particles of its own level only, so every sum is a
 // uniform-resolution SPH sum (a kernel that changes h within its support breaks the pressure
 // term's zeroth-order consistency: studies/refine_hydrostatic.py measures that scheme).
-// Fine particles are active inside the box and coarse ones outside it; the others are
+// Fine particles are active inside the box and coarse ones outside it (or outside an inner
+// box, Params::refine_in_lo/hi: in the band between, both levels are active); the others are
 // passive: their density (to first order: moving least squares on the other level's active
 // particles, exact for linear fields, so hydrostatic pressure crosses the box edge
 // undisturbed) and velocity are interpolated once per step, at its end, and they move with it.
